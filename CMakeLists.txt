@@ -1,0 +1,35 @@
+# EgoMI stack: top-level build. Layout and conventions: docs/architecture.md.
+cmake_minimum_required(VERSION 3.22)
+project(egomi VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Build-tree layout mirrors the install layout (bin/, share/egomi/), so executables find
+# their data relative to themselves in both.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(EGOMI_SHARE_DIR ${CMAKE_BINARY_DIR}/share/egomi)
+
+option(EGOMI_BUILD_TESTS "Build unit, integration tests and benchmarks" ON)
+
+include(GNUInstallDirs)
+include(cmake/EgomiDependencies.cmake)
+include(cmake/EgomiWarnings.cmake)
+include(cmake/EgomiIdl.cmake)
+
+add_subdirectory(idl)
+add_subdirectory(services)
+add_subdirectory(deploy)
+
+if(EGOMI_BUILD_TESTS)
+  enable_testing()
+  include(cmake/EgomiTesting.cmake)
+  add_subdirectory(tests)
+endif()
+
+install(PROGRAMS egomi DESTINATION ${CMAKE_INSTALL_BINDIR})

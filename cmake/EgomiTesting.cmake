@@ -1,0 +1,25 @@
+# Helpers to declare tests. Every test binary is a GoogleTest program; its cases are
+# discovered into ctest one by one so that failures name the case.
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+include(GoogleTest)
+
+# egomi_add_test(NAME n SOURCES s... LIBS l... [LABELS x...] [TIMEOUT s] [LOCK name])
+# LOCK serialises tests that share a host resource (tests using DDS lock "dev_shm", as they
+# account for what they leave in /dev/shm).
+function(egomi_add_test)
+  cmake_parse_arguments(T "" "NAME;TIMEOUT;LOCK" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  add_executable(${T_NAME} ${T_SOURCES})
+  set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_include_directories(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR})
+  egomi_warnings(${T_NAME})
+  set(props LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
+  if(T_LOCK)
+    list(APPEND props RESOURCE_LOCK ${T_LOCK})
+  endif()
+  gtest_discover_tests(${T_NAME} PROPERTIES ${props} DISCOVERY_TIMEOUT 60)
+endfunction()

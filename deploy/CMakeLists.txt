@@ -1,0 +1,6 @@
+# Deployment files: Fast DDS profiles (copied into the build tree's share/ so executables
+# find them next to themselves, exactly as after install) and configuration examples.
+set(EGOMI_DDS_PROFILES_SRC ${CMAKE_CURRENT_SOURCE_DIR}/dds/egomi_profiles.xml)
+configure_file(${EGOMI_DDS_PROFILES_SRC} ${EGOMI_SHARE_DIR}/dds/egomi_profiles.xml COPYONLY)
+install(FILES ${EGOMI_DDS_PROFILES_SRC} DESTINATION ${CMAKE_INSTALL_DATADIR}/egomi/dds)
+install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/egomi/config)
