@@ -4,11 +4,13 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 include(GoogleTest)
 
-# egomi_add_test(NAME n SOURCES s... LIBS l... [LABELS x...] [TIMEOUT s] [LOCK name])
+# egomi_add_test(NAME n SOURCES s... LIBS l... [LABEL unit|integration|bench] [TIMEOUT s]
+#                [LOCK name])
+# One label per test: gtest discovery cannot carry a list-valued property.
 # LOCK serialises tests that share a host resource (tests using DDS lock "dev_shm", as they
 # account for what they leave in /dev/shm).
 function(egomi_add_test)
-  cmake_parse_arguments(T "" "NAME;TIMEOUT;LOCK" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;TIMEOUT;LOCK;LABEL" "SOURCES;LIBS" ${ARGN})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)
   endif()
@@ -17,9 +19,14 @@ function(egomi_add_test)
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
   target_include_directories(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR})
   egomi_warnings(${T_NAME})
-  set(props LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
+  if(NOT T_LABEL)
+    set(T_LABEL unit)
+  endif()
+  set(props LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT})
   if(T_LOCK)
     list(APPEND props RESOURCE_LOCK ${T_LOCK})
   endif()
+  # Typed tests keep gtest's index names (no custom name generator): CMake's discovery only
+  # recognises "Suite/N" and prints the type instead.
   gtest_discover_tests(${T_NAME} PROPERTIES ${props} DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -2,6 +2,7 @@
 #include "services/core/loop_monitor.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "services/core/clock.hpp"
 
@@ -52,9 +53,10 @@ LoopSnapshot LoopMonitor::snapshot() {
   s.target_rate_hz = target_rate_hz_;
   if (!samples.empty()) {
     std::sort(samples.begin(), samples.end());
+    // Nearest-rank percentile: the smallest sample with at least q of the window <= it.
     auto at = [&](double q) {
-      const auto i = static_cast<std::size_t>(q * static_cast<double>(samples.size() - 1) + 0.5);
-      return samples[i] * 1e3;
+      const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(samples.size())));
+      return samples[std::clamp<std::size_t>(rank, 1, samples.size()) - 1] * 1e3;
     };
     s.latency_p50_ms = at(0.5);
     s.latency_p99_ms = at(0.99);

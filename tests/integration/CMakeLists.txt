@@ -1,8 +1,8 @@
 # DDS loopback integration tests: real processes, localhost-only profile, a domain id
 # leased per test. They share /dev/shm accounting, hence the resource lock.
 egomi_add_test(NAME dds_loopback_test SOURCES dds_loopback_test.cpp
-  LIBS egomi_test_support LABELS integration dds TIMEOUT 120 LOCK dev_shm)
+  LIBS egomi_test_support LABEL integration TIMEOUT 120 LOCK dev_shm)
 egomi_add_test(NAME service_main_test SOURCES service_main_test.cpp
-  LIBS egomi_test_support LABELS integration TIMEOUT 60 LOCK dev_shm)
+  LIBS egomi_test_support LABEL integration TIMEOUT 60 LOCK dev_shm)
 add_dependencies(dds_loopback_test egomi_test_peer)
 add_dependencies(service_main_test egomi_test_peer)

@@ -46,14 +46,7 @@ using AllTypes = ::testing::Types<msg::EeState, msg::EeTarget, msg::JointState, 
                                   msg::GripperCommand, msg::GripperState, msg::VrFrame,
                                   msg::ImageVga, msg::ImageHd, msg::KeyframeSet, msg::Health,
                                   msg::EStop>;
-class TypeNames {
- public:
-  template <class T>
-  static std::string GetName(int) {
-    return short_type_name<T>();
-  }
-};
-TYPED_TEST_SUITE(TopicTypeTest, AllTypes, TypeNames);
+TYPED_TEST_SUITE(TopicTypeTest, AllTypes);
 
 TYPED_TEST(TopicTypeTest, CrossesFromAnotherProcessIntact) {
   using T = TypeParam;

@@ -7,4 +7,4 @@ egomi_add_test(NAME config_test
     suggest_test.cpp
     unknown_keys_test.cpp
   LIBS egomi_config
-  LABELS unit)
+  LABEL unit)
