@@ -11,3 +11,4 @@ find_package(CLI11 REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
 find_program(FASTDDSGEN fastddsgen REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)

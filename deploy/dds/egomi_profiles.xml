@@ -4,6 +4,8 @@
   participant is created (services/dds/profiles.cpp). Names:
     participants  egomi.localhost  one host only: SHM + UDPv4 on 127.0.0.1, unicast discovery
                                    through initial peers on 127.0.0.1, no multicast at all;
+                                   user data locators are left to Fast DDS so that SHM is
+                                   among them (listing a UDP one would route data over UDP);
                                    the default for tests, benchmarks and `./egomi demo`.
                   egomi.localhost.stock_shm  the same with Fast DDS's stock 512 KiB SHM
                                    segment; the baseline of the dds-image benchmark.
@@ -14,6 +16,8 @@
                   egomi.latched    reliable, transient local, keep last 1 (e-stop, config)
                   egomi.image      best effort, keep last 2, data-sharing on: zero-copy loans
                   egomi.image.copy the same with data-sharing off (serialised copy path)
+                  egomi.stock      Fast DDS's default QoS (reliable, keep last 1) with
+                                   data-sharing off: the "default path" baseline of benchmarks
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -59,9 +63,6 @@
             <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
           </initialPeersList>
         </builtin>
-        <defaultUnicastLocatorList>
-          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
-        </defaultUnicastLocatorList>
       </rtps>
     </participant>
 
@@ -80,9 +81,6 @@
             <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
           </initialPeersList>
         </builtin>
-        <defaultUnicastLocatorList>
-          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
-        </defaultUnicastLocatorList>
       </rtps>
     </participant>
 
@@ -173,6 +171,12 @@
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+    </data_reader>
+    <data_writer profile_name="egomi.stock">
+      <qos><data_sharing><kind>OFF</kind></data_sharing></qos>
+    </data_writer>
+    <data_reader profile_name="egomi.stock">
+      <qos><data_sharing><kind>OFF</kind></data_sharing></qos>
     </data_reader>
   </profiles>
 </dds>

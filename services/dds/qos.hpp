@@ -13,6 +13,7 @@ enum class QosProfile {
   kLatched,    // reliable, transient local, keep last 1: e-stop, slowly changing state
   kImage,      // best effort, data-sharing: zero-copy loans between processes on one host
   kImageCopy,  // like kImage with data-sharing off: the serialised copy path
+  kStock,      // Fast DDS's default QoS, data-sharing off: the baseline of benchmarks
 };
 
 constexpr std::string_view profile_name(QosProfile profile) {
@@ -22,6 +23,7 @@ constexpr std::string_view profile_name(QosProfile profile) {
     case QosProfile::kLatched: return "egomi.latched";
     case QosProfile::kImage: return "egomi.image";
     case QosProfile::kImageCopy: return "egomi.image.copy";
+    case QosProfile::kStock: return "egomi.stock";
   }
   return "egomi.sensor";
 }
