@@ -6,3 +6,6 @@ egomi_add_test(NAME service_main_test SOURCES service_main_test.cpp
   LIBS egomi_test_support LABEL integration TIMEOUT 60 LOCK dev_shm)
 add_dependencies(dds_loopback_test egomi_test_peer)
 add_dependencies(service_main_test egomi_test_peer)
+egomi_add_test(NAME systemd_health_test SOURCES systemd_health_test.cpp
+  LIBS egomi_test_support LABEL integration TIMEOUT 60 LOCK dev_shm)
+add_dependencies(systemd_health_test egomi_test_peer)

@@ -27,6 +27,8 @@ class TestPeer final : public egomi::dds::Service {
     app.add_option("--rate-hz", rate_hz_, "publish rate");
     app.add_option("--deadline-s", deadline_s_, "deadline QoS period, 0 for none");
     app.add_option("--qos", qos_, "sensor, command, latched, image, image_copy");
+    app.add_option("--stall-after-s", stall_after_s_,
+                   "the publish loop hangs after this long (watchdog tests), 0: never");
   }
   void configure(const egomi::config::Section&) override {}
 
@@ -60,12 +62,18 @@ class TestPeer final : public egomi::dds::Service {
   int publish(Node& node, egomi::ShutdownSignal& shutdown, QosProfile qos) {
     const auto sample = std::make_unique<T>(egomi::testing::make_sample<T>(seed_));
     auto writer = node.writer<T>(topic_, qos, {deadline_s_});
+    auto& loop = node.health().add_loop("publish", rate_hz_, 0.5);
     node.ready();
+    const int64_t start_ns = egomi::monotonic_ns();
     std::printf("publishing %s on %s\n", publish_type_.c_str(), writer->topic_name().c_str());
     std::fflush(stdout);
     uint64_t sent = 0;
     while (!shutdown.wait_for(1.0 / rate_hz_)) {
+      const bool stalled = stall_after_s_ > 0 &&
+                           egomi::ns_to_s(egomi::monotonic_ns() - start_ns) > stall_after_s_;
+      if (stalled) continue;  // a hung loop: alive, but no iterations recorded
       if (writer->write(*sample)) ++sent;
+      loop.record(0.0);
     }
     std::printf("sent %llu\n", static_cast<unsigned long long>(sent));
     return 0;
@@ -96,6 +104,7 @@ class TestPeer final : public egomi::dds::Service {
   uint32_t seed_ = 1;
   double rate_hz_ = 50.0;
   double deadline_s_ = 0.0;
+  double stall_after_s_ = 0.0;
   std::string qos_ = "sensor";
 };
 
