@@ -9,3 +9,9 @@ add_dependencies(service_main_test egomi_test_peer)
 egomi_add_test(NAME systemd_health_test SOURCES systemd_health_test.cpp
   LIBS egomi_test_support LABEL integration TIMEOUT 60 LOCK dev_shm)
 add_dependencies(systemd_health_test egomi_test_peer)
+
+add_test(NAME install_tree COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(install_tree PROPERTIES LABELS integration TIMEOUT 120 RESOURCE_LOCK dev_shm)
+add_test(NAME demo_runs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/demo_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(demo_runs PROPERTIES LABELS integration TIMEOUT 300 RESOURCE_LOCK dev_shm
+  ENVIRONMENT "EGOMI_BUILD_DIR=${CMAKE_BINARY_DIR}")
