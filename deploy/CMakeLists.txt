@@ -4,3 +4,12 @@ set(EGOMI_DDS_PROFILES_SRC ${CMAKE_CURRENT_SOURCE_DIR}/dds/egomi_profiles.xml)
 configure_file(${EGOMI_DDS_PROFILES_SRC} ${EGOMI_SHARE_DIR}/dds/egomi_profiles.xml COPYONLY)
 install(FILES ${EGOMI_DDS_PROFILES_SRC} DESTINATION ${CMAKE_INSTALL_DATADIR}/egomi/dds)
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/egomi/config)
+
+# Components' ./egomi commands, for the installed front-end.
+file(GLOB egomi_command_plugins ${PROJECT_SOURCE_DIR}/*/egomi-commands.bash)
+foreach(plugin ${egomi_command_plugins})
+  get_filename_component(component_dir ${plugin} DIRECTORY)
+  get_filename_component(component ${component_dir} NAME)
+  install(FILES ${plugin} DESTINATION ${CMAKE_INSTALL_DATADIR}/egomi/egomi-commands.d
+    RENAME ${component}.bash)
+endforeach()
