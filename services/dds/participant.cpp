@@ -110,3 +110,38 @@ fdds::Topic* Participant::topic(const std::string& name, const fdds::TypeSupport
 }
 
 }  // namespace egomi::dds
+
+namespace egomi::dds {
+
+namespace {
+
+[[noreturn]] void missing_profile(const char* kind, QosProfile profile, const std::string& file) {
+  throw DdsError(std::string(kind) + " profile '" + std::string(profile_name(profile)) +
+                 "' is not defined in " + file);
+}
+
+}  // namespace
+
+fdds::DataWriterQos Participant::writer_qos(QosProfile profile,
+                                            const EndpointOptions& options) const {
+  fdds::DataWriterQos qos;
+  if (publisher_->get_datawriter_qos_from_profile(std::string(profile_name(profile)), qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    missing_profile("data_writer", profile, options_.profiles_file);
+  }
+  if (options.deadline_s > 0.0) qos.deadline().period = eprosima::fastrtps::Duration_t(options.deadline_s);
+  return qos;
+}
+
+fdds::DataReaderQos Participant::reader_qos(QosProfile profile,
+                                            const EndpointOptions& options) const {
+  fdds::DataReaderQos qos;
+  if (subscriber_->get_datareader_qos_from_profile(std::string(profile_name(profile)), qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    missing_profile("data_reader", profile, options_.profiles_file);
+  }
+  if (options.deadline_s > 0.0) qos.deadline().period = eprosima::fastrtps::Duration_t(options.deadline_s);
+  return qos;
+}
+
+}  // namespace egomi::dds

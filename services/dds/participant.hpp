@@ -7,7 +7,9 @@
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
@@ -16,6 +18,8 @@
 #include <memory>
 #include <mutex>
 #include <string>
+
+#include "services/dds/qos.hpp"
 
 namespace egomi::dds {
 
@@ -46,6 +50,13 @@ class Participant {
                                        const eprosima::fastdds::dds::TypeSupport& type);
 
   std::string full_topic_name(const std::string& name) const;
+
+  // The QoS of a named profile with the endpoint options applied. Throws DdsError when the
+  // profiles file does not define it.
+  eprosima::fastdds::dds::DataWriterQos writer_qos(QosProfile profile,
+                                                   const EndpointOptions& options) const;
+  eprosima::fastdds::dds::DataReaderQos reader_qos(QosProfile profile,
+                                                   const EndpointOptions& options) const;
 
   eprosima::fastdds::dds::DomainParticipant* get() { return participant_; }
   eprosima::fastdds::dds::Publisher* publisher() { return publisher_; }

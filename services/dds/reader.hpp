@@ -61,19 +61,9 @@ class Reader {
         on_sample_(std::move(on_sample)),
         callbacks_(std::move(callbacks)) {
     namespace fdds = eprosima::fastdds::dds;
-    using eprosima::fastrtps::types::ReturnCode_t;
     fdds::Topic* topic = participant_->topic(topic_name, type_);
-    fdds::DataReaderQos qos;
-    if (participant_->subscriber()->get_datareader_qos_from_profile(
-            std::string(profile_name(profile)), qos) != ReturnCode_t::RETCODE_OK) {
-      throw DdsError("data_reader profile '" + std::string(profile_name(profile)) +
-                     "' is not defined in " + participant_->options().profiles_file);
-    }
-    if (options.deadline_s > 0.0) {
-      qos.deadline().period = eprosima::fastrtps::Duration_t(options.deadline_s);
-    }
-    reader_ = participant_->subscriber()->create_datareader(topic, qos, &listener_,
-                                                             fdds::StatusMask::all());
+    reader_ = participant_->subscriber()->create_datareader(
+        topic, participant_->reader_qos(profile, options), &listener_, fdds::StatusMask::all());
     if (reader_ == nullptr) {
       throw DdsError("could not create a reader on '" + participant_->full_topic_name(topic_name) +
                      "' with profile " + std::string(profile_name(profile)));

@@ -74,19 +74,9 @@ class Writer {
          QosProfile profile, const EndpointOptions& options = {})
       : participant_(std::move(participant)),
         type_(new typename PubSubTypeOf<T>::type()) {
-    namespace fdds = eprosima::fastdds::dds;
-    using eprosima::fastrtps::types::ReturnCode_t;
-    fdds::Topic* topic = participant_->topic(topic_name, type_);
-    fdds::DataWriterQos qos;
-    if (participant_->publisher()->get_datawriter_qos_from_profile(
-            std::string(profile_name(profile)), qos) != ReturnCode_t::RETCODE_OK) {
-      throw DdsError("data_writer profile '" + std::string(profile_name(profile)) +
-                     "' is not defined in " + participant_->options().profiles_file);
-    }
-    if (options.deadline_s > 0.0) {
-      qos.deadline().period = eprosima::fastrtps::Duration_t(options.deadline_s);
-    }
-    writer_ = participant_->publisher()->create_datawriter(topic, qos);
+    eprosima::fastdds::dds::Topic* topic = participant_->topic(topic_name, type_);
+    writer_ = participant_->publisher()->create_datawriter(topic,
+                                                           participant_->writer_qos(profile, options));
     if (writer_ == nullptr) {
       throw DdsError("could not create a writer on '" + participant_->full_topic_name(topic_name) +
                      "' with profile " + std::string(profile_name(profile)));

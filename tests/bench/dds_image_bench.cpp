@@ -214,6 +214,8 @@ std::vector<double> pipe_wakeup_latency_ms(int frames) {
 }
 
 int run_all(const std::string& self, const std::string& json_path, bool quick) {
+  // Other DDS tests on this host count /dev/shm files: do not run beside them.
+  const egomi::testing::ShmLock shm_lock;
   const int frames = quick ? 40 : 300;
   const int warmup = 10;
   egomi::bench::BenchReport report("dds-image");

@@ -12,7 +12,7 @@
 #include "services/dds/writer.hpp"
 #include "tests/support/dds_harness.hpp"
 #include "tests/support/process.hpp"
-#include "tests/support/sample_messages.hpp"
+#include "tests/support/message_type_list.hpp"
 
 namespace egomi::testing {
 namespace {
@@ -42,11 +42,7 @@ std::string qos_arg(QosProfile qos) { return qos == QosProfile::kImage ? "image"
 template <class T>
 class TopicTypeTest : public ::testing::Test {};
 
-using AllTypes = ::testing::Types<msg::EeState, msg::EeTarget, msg::JointState, msg::JointCommand,
-                                  msg::GripperCommand, msg::GripperState, msg::VrFrame,
-                                  msg::ImageVga, msg::ImageHd, msg::KeyframeSet, msg::Health,
-                                  msg::EStop>;
-TYPED_TEST_SUITE(TopicTypeTest, AllTypes);
+TYPED_TEST_SUITE(TopicTypeTest, AllMessageTypes);
 
 TYPED_TEST(TopicTypeTest, CrossesFromAnotherProcessIntact) {
   using T = TypeParam;

@@ -3,6 +3,9 @@
 # nothing left in /dev/shm.
 set -euo pipefail
 root=$1
+# The host-wide /dev/shm accounting lock of the test harness (tests/support/dds_harness.hpp).
+exec 9>/tmp/egomi-dev-shm.lock
+flock 9
 before=$(ls /dev/shm | grep -E '^(fastrtps_|fast_datasharing)' | sort || true)
 out=$(EGOMI_DOMAIN_ID=231 "$root/egomi" demo 3 2>&1)
 echo "$out" | tail -5

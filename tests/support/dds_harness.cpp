@@ -5,7 +5,9 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 #include <thread>
@@ -47,6 +49,17 @@ DomainLease::DomainLease(uint32_t first, uint32_t last) {
 }
 
 DomainLease::~DomainLease() {
+  if (fd_ >= 0) close(fd_);
+}
+
+ShmLock::ShmLock() {
+  fd_ = open("/tmp/egomi-dev-shm.lock", O_CREAT | O_RDWR | O_CLOEXEC, 0666);
+  if (fd_ < 0 || flock(fd_, LOCK_EX) != 0) {
+    throw std::runtime_error(std::string("/tmp/egomi-dev-shm.lock: ") + std::strerror(errno));
+  }
+}
+
+ShmLock::~ShmLock() {
   if (fd_ >= 0) close(fd_);
 }
 

@@ -2,7 +2,8 @@
 //  - DomainLease: a domain id no other test on this host holds (flock on a lock file), so
 //    tests run in parallel without seeing each other;
 //  - ShmSnapshot: what a test left in /dev/shm (Fast DDS segments, port and data-sharing
-//    files) compared with before it started;
+//    files) compared with before it started; it holds the host-wide /dev/shm lock while it
+//    lives, so that two test runs on one machine do not count each other's files;
 //  - wait_until: poll a condition with a timeout (no sleep-and-hope);
 //  - localhost_options: participant options on the localhost-only profile.
 #pragma once
@@ -32,15 +33,31 @@ class DomainLease {
   int fd_ = -1;
 };
 
+// The host-wide lock of /dev/shm accounting (flock on /tmp/egomi-dev-shm.lock, blocking).
+// Within one ctest run the RESOURCE_LOCK dev_shm already serialises; this also covers two
+// runs at once and benchmarks started by hand. tests/integration/demo_test.sh takes the
+// same lock with flock(1).
+class ShmLock {
+ public:
+  ShmLock();
+  ~ShmLock();
+  ShmLock(const ShmLock&) = delete;
+  ShmLock& operator=(const ShmLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 class ShmSnapshot {
  public:
-  ShmSnapshot();  // records the Fast DDS files present in /dev/shm now
+  ShmSnapshot();  // takes the lock, then records the Fast DDS files present in /dev/shm
   // Fast DDS files present now that were not at construction.
   std::vector<std::string> added() const;
   // Removes added() (after a SIGKILL a process cannot clean up; tests do). Returns them.
   std::vector<std::string> remove_added() const;
 
  private:
+  ShmLock lock_;
   std::set<std::string> before_;
 };
 

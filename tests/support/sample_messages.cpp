@@ -5,8 +5,6 @@
 
 namespace egomi::testing {
 
-namespace msg = egomi::msg;
-
 namespace {
 
 // A reproducible sequence of distinct values from a seed (splitmix64).

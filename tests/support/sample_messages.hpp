@@ -20,6 +20,8 @@
 
 namespace egomi::testing {
 
+namespace msg = egomi::msg;
+
 template <class T>
 T make_sample(uint32_t seed);
 

@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "services/dds/msg_traits.hpp"
-#include "tests/support/sample_messages.hpp"
+#include "tests/support/message_type_list.hpp"
 
 namespace egomi::testing {
 namespace {
@@ -15,11 +15,7 @@ namespace {
 template <class T>
 class PlainLayoutTest : public ::testing::Test {};
 
-using AllTypes = ::testing::Types<msg::EeState, msg::EeTarget, msg::JointState, msg::JointCommand,
-                                  msg::GripperCommand, msg::GripperState, msg::VrFrame,
-                                  msg::ImageVga, msg::ImageHd, msg::KeyframeSet, msg::Health,
-                                  msg::EStop>;
-TYPED_TEST_SUITE(PlainLayoutTest, AllTypes);
+TYPED_TEST_SUITE(PlainLayoutTest, AllMessageTypes);
 
 TYPED_TEST(PlainLayoutTest, PlainTypesReadBackFromTheirSerialisedBytes) {
   using T = TypeParam;
