@@ -102,6 +102,30 @@ TYPED_TEST(TopicTypeTest, CrossesToAnotherProcessIntact) {
   EXPECT_EQ(shm.added(), std::vector<std::string>{}) << "left in /dev/shm after a clean stop";
 }
 
+TEST(LatchedTest, ALateReaderGetsTheLastSampleOfALatchedTopic) {
+  const ShmSnapshot shm;
+  const DomainLease domain;
+  {
+    Process peer(project_binary("egomi_test_peer"),
+                 {"--domain", domain.str(), "--publish", "EStop", "--topic", "system/estop",
+                  "--qos", "latched", "--count", "1", "--seed", "5"});
+    ASSERT_TRUE(peer.wait_for_output("published 1\n", 15.0)) << peer.stderr_text();
+    // The reader joins after the only sample was written.
+    const auto expected = make_sample<msg::EStop>(5);
+    std::atomic<int> intact{0};
+    {
+      auto participant = Participant::create(localhost_options(domain.id(), "test"));
+      dds::Reader<msg::EStop> reader(participant, "system/estop", QosProfile::kLatched,
+                                     [&](const msg::EStop& m, const dds::SampleMeta&) {
+                                       if (m == expected) ++intact;
+                                     });
+      EXPECT_TRUE(wait_until([&] { return intact == 1; }, 15.0));
+    }
+    EXPECT_EQ(peer.terminate(10.0), std::optional<int>(0)) << peer.stderr_text();
+  }
+  EXPECT_EQ(shm.added(), std::vector<std::string>{});
+}
+
 TEST(DeadlineTest, KilledPublisherIsNoticedWithinTwoDeadlinePeriods) {
   const ShmSnapshot shm;
   const DomainLease domain;

@@ -20,6 +20,8 @@
 #include "services/dds/topics.hpp"
 #include "tests/support/dds_harness.hpp"
 #include "tests/support/process.hpp"
+#include "tests/support/sample_messages.hpp"
+#include "services/dds/writer.hpp"
 
 namespace egomi::testing {
 namespace {
@@ -140,6 +142,41 @@ TEST(HealthTest, EveryServicePublishesItsStateAndLoopsAtOneHertz) {
         static_cast<double>(seen.back().stamp_ns() - seen[seen.size() - 2].stamp_ns()) * 1e-9;
     EXPECT_NEAR(span_s, 1.0, 0.3);
     EXPECT_EQ(peer.terminate(10.0), std::optional<int>(0));
+  }
+  EXPECT_EQ(shm.added(), std::vector<std::string>{});
+}
+
+TEST(HealthTest, RejectedInputIsCountedByReasonAndTheServiceCarriesOn) {
+  const ShmSnapshot shm;
+  const DomainLease domain;
+  {
+    // The peer expects the sample of seed 2; this test sends seed 3: every sample is wrong.
+    Process peer(project_binary("egomi_test_peer"),
+                 {"--domain", domain.str(), "--check", "EStop", "--topic", "x", "--seed", "2"});
+    auto participant = dds::Participant::create(localhost_options(domain.id(), "test"));
+    std::atomic<uint64_t> mismatches{0};
+    dds::Reader<msg::Health> health(participant, std::string(dds::topics::kHealth),
+                                    dds::QosProfile::kSensor,
+                                    [&](const msg::Health& h, const dds::SampleMeta&) {
+                                      for (const auto& e : h.errors()) {
+                                        if (e.reason().to_string() == "sample_mismatch") {
+                                          mismatches = e.count();
+                                        }
+                                      }
+                                    });
+    dds::Writer<msg::EStop> writer(participant, "x", dds::QosProfile::kSensor);
+    const auto wrong = make_sample<msg::EStop>(3);
+    ASSERT_TRUE(writer.wait_for_readers(1, 15.0)) << peer.stderr_text();
+    ASSERT_TRUE(wait_until(
+        [&] {
+          writer.write(wrong);
+          return mismatches >= 5;
+        },
+        15.0, 0.02))
+        << peer.stderr_text();
+    EXPECT_TRUE(peer.running());
+    // The peer exits 1 because it saw corrupt samples: a deliberate verdict, not a crash.
+    EXPECT_EQ(peer.terminate(10.0), std::optional<int>(1));
   }
   EXPECT_EQ(shm.added(), std::vector<std::string>{});
 }

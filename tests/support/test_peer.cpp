@@ -27,6 +27,7 @@ class TestPeer final : public egomi::dds::Service {
     app.add_option("--rate-hz", rate_hz_, "publish rate");
     app.add_option("--deadline-s", deadline_s_, "deadline QoS period, 0 for none");
     app.add_option("--qos", qos_, "sensor, command, latched, image, image_copy");
+    app.add_option("--count", count_, "publish this many samples, then idle (0: no limit)");
     app.add_option("--stall-after-s", stall_after_s_,
                    "the publish loop hangs after this long (watchdog tests), 0: never");
   }
@@ -72,7 +73,11 @@ class TestPeer final : public egomi::dds::Service {
       const bool stalled = stall_after_s_ > 0 &&
                            egomi::ns_to_s(egomi::monotonic_ns() - start_ns) > stall_after_s_;
       if (stalled) continue;  // a hung loop: alive, but no iterations recorded
-      if (writer->write(*sample)) ++sent;
+      if (count_ > 0 && sent >= count_) continue;
+      if (writer->write(*sample) && ++sent == count_) {
+        std::printf("published %llu\n", static_cast<unsigned long long>(sent));
+        std::fflush(stdout);
+      }
       loop.record(0.0);
     }
     std::printf("sent %llu\n", static_cast<unsigned long long>(sent));
@@ -84,8 +89,10 @@ class TestPeer final : public egomi::dds::Service {
     const auto expected = std::make_unique<T>(egomi::testing::make_sample<T>(seed_));
     std::atomic<uint64_t> intact{0};
     std::atomic<uint64_t> corrupt{0};
+    auto& mismatches = node.health().errors().counter("sample_mismatch");
     auto reader = node.reader<T>(topic_, qos, [&](const T& sample, const egomi::dds::SampleMeta&) {
       const bool ok = sample == *expected;
+      if (!ok) mismatches.increment();  // bad input: counted on health, never fatal
       const uint64_t n = ok ? ++intact : ++corrupt;
       std::printf("%s %llu\n", ok ? "intact" : "corrupt", static_cast<unsigned long long>(n));
       std::fflush(stdout);
@@ -105,6 +112,7 @@ class TestPeer final : public egomi::dds::Service {
   double rate_hz_ = 50.0;
   double deadline_s_ = 0.0;
   double stall_after_s_ = 0.0;
+  uint64_t count_ = 0;
   std::string qos_ = "sensor";
 };
 
