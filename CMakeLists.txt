@@ -24,6 +24,17 @@ include(cmake/EgomiIdl.cmake)
 
 add_subdirectory(idl)
 add_subdirectory(services)
+
+# Components, each in its own folder with its own CMakeLists.txt (find_package of its own
+# dependencies, its libraries and executables). Added as they come into existence.
+set(EGOMI_COMPONENTS capture_svc sparks_svc policy_gateway ik_svc arm_driver neck_driver
+    gripper_driver)
+foreach(component ${EGOMI_COMPONENTS})
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${component}/CMakeLists.txt)
+    add_subdirectory(${component})
+  endif()
+endforeach()
+
 add_subdirectory(deploy)
 
 if(EGOMI_BUILD_TESTS)

@@ -1,8 +1,11 @@
-# Unit tests, DDS loopback integration tests and benchmarks.
-add_subdirectory(unit/math)
-add_subdirectory(unit/config)
-add_subdirectory(unit/core)
-add_subdirectory(unit/idl)
+# Unit tests, DDS loopback integration tests and benchmarks. Every folder below unit/, and
+# every component folder below integration/ and bench/, that has a CMakeLists.txt is added.
 add_subdirectory(support)
+file(GLOB unit_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/unit/*)
+foreach(dir ${unit_dirs})
+  if(EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
 add_subdirectory(integration)
 add_subdirectory(bench)

@@ -23,3 +23,11 @@ endfunction()
 
 egomi_add_bench(NAME dds-image SOURCES dds_image_bench.cpp
   LIBS egomi_test_support CLI11::CLI11 LOCK dev_shm)
+
+# Components' own bench tests, one folder each.
+file(GLOB component_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${component_dirs})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -15,3 +15,11 @@ set_tests_properties(install_tree PROPERTIES LABELS integration TIMEOUT 120 RESO
 add_test(NAME demo_runs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/demo_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(demo_runs PROPERTIES LABELS integration TIMEOUT 300 RESOURCE_LOCK dev_shm
   ENVIRONMENT "EGOMI_BUILD_DIR=${CMAKE_BINARY_DIR}")
+
+# Components' own integration tests, one folder each.
+file(GLOB component_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${component_dirs})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
