@@ -1,0 +1,117 @@
+// The 2F-85 driver logic over one RtuMaster: connection with backoff, the activation
+// sequence of the manual, optional calibration, and the cycle that writes commands and
+// polls status. It does one bus transaction per step() and never starts two requests less
+// than min_request_interval_s apart (the device allows at most 200 Hz).
+//
+// Lifecycle (ros2_control): UNCONFIGURED before the device first opens; CONFIGURED once the
+// port is open; INACTIVE while activating, or when the gripper is found not activated and
+// waits for an explicit reactivation; ACTIVE while commands are applied; ERROR on a major
+// gripper fault (held until request_reactivation(), never automatic: re-activation sweeps
+// the fingers and drops the object), on a lost device (reopened with backoff, ACTIVE again
+// once the gripper answers and is still activated), on activation timeout, or while the
+// gripper does not answer.
+//
+// The cycle: a command that differs from the last one written goes out with its status
+// read in one FC23 exchange; otherwise the status is polled with FC04. With no command the
+// gripper holds the last one (after activation: nothing is commanded, the fingers stay).
+// Bus errors (timeouts, bad CRC, wrong slave, ...) are counted by reason in `errors`.
+//
+// Threading: step(), reading() and next_due_mono_ns() from the loop thread only;
+// set_command() and request_reactivation() from any thread.
+#pragma once
+
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "egomi_msgs/Common.h"
+#include "gripper_driver/calibration.hpp"
+#include "gripper_driver/robotiq_registers.hpp"
+#include "gripper_driver/rtu_master.hpp"
+#include "services/core/error_counters.hpp"
+
+namespace egomi::gripper {
+
+struct DriverOptions {
+  SerialOptions serial;
+  double poll_rate_hz = 125.0;
+  double min_request_interval_s = 0.005;
+  double activation_timeout_s = 5.0;
+  double no_response_fault_s = 0.25;   // no valid reply for this long: ERROR "no_response"
+  bool activate_on_start = true;
+  bool measure_calibration = false;    // else `calibration` as configured
+  Calibration calibration;
+  double reconnect_min_s = 0.05;
+  double reconnect_max_s = 2.0;
+};
+
+// A normalised command (each 0..1, already validated: no NaN).
+struct DriverCommand {
+  float closure = 0.0F;
+  float speed = 1.0F;
+  float force = 0.5F;
+};
+
+struct GripperReading {
+  egomi::msg::LifecycleState state = egomi::msg::LIFECYCLE_UNCONFIGURED;
+  bool have_status = false;
+  StatusRegisters status;
+  int64_t stamp_ns = 0;       // CLOCK_REALTIME when the status was read
+  float closure = 0.0F;
+  float current_A = 0.0F;
+  std::string fault_name;     // decoded gFLT, or the driver's own fault ("device_lost", ...)
+  Calibration calibration;
+  uint64_t transactions = 0;
+  uint64_t status_reads = 0;
+  int64_t min_request_gap_ns = 0;  // shortest start-to-start gap between two requests so far
+};
+
+class GripperDriver {
+ public:
+  GripperDriver(DriverOptions options, ErrorCounters& errors);
+
+  void set_command(const DriverCommand& command);
+  void request_reactivation();
+
+  // Performs at most one bus transaction (or one reopen attempt) if it is due; returns
+  // true when reading() changed. Never blocks longer than one response timeout.
+  bool step();
+  int64_t next_due_mono_ns() const { return next_due_ns_; }
+  const GripperReading& reading() const { return reading_; }
+
+ private:
+  enum class Phase { kClosed, kProbe, kReset, kActivate, kWaitActivated, kCalibrateOpen,
+                     kCalibrateClose, kRunning, kIdle, kFaulted };
+
+  bool try_open();
+  bool transact(Phase phase);
+  bool poll_status(int count);
+  bool on_bus_outcome(BusOutcome outcome);
+  void accept_status(const uint16_t* regs, int count);
+  void enter(Phase phase, egomi::msg::LifecycleState state, std::string fault = "");
+  void start_activation();
+
+  DriverOptions options_;
+  ErrorCounters& errors_;
+  RtuMaster master_;
+  GripperReading reading_;
+  Phase phase_ = Phase::kClosed;
+  int64_t next_due_ns_ = 0;
+  int64_t last_request_ns_ = 0;
+  int64_t last_reply_ns_ = 0;
+  int64_t phase_start_ns_ = 0;
+  double backoff_s_ = 0.0;
+  bool opened_once_ = false;
+  bool activated_once_ = false;
+  egomi::msg::LifecycleState nominal_state_ = egomi::msg::LIFECYCLE_UNCONFIGURED;
+  std::string driver_fault_;
+  std::optional<CommandRegisters> written_;
+  uint8_t measured_open_raw_ = 0;
+
+  std::mutex mutex_;  // guards the mailbox below
+  std::optional<DriverCommand> pending_;
+  bool reactivate_ = false;
+};
+
+}  // namespace egomi::gripper

@@ -1,0 +1,253 @@
+// The gripper_driver service as a real process over real DDS, on the simulated 2F-85 that
+// this test hosts on a pty: a command on gripper/left/command moves the simulated fingers
+// and comes back on gripper/left/state; a NaN closure is rejected and counted on health; a
+// major fault holds ERROR until `egomi_gripper_reset`; drive-by-wire commands from the
+// trigger tool at 60 Hz reach the gripper within one bus cycle.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <vector>
+
+#include "egomi_msgs/Gripper.h"
+#include "egomi_msgs/Health.h"
+#include "gripper_driver/calibration.hpp"
+#include "gripper_driver/gripper_simulator.hpp"
+#include "gripper_driver/modbus_rtu.hpp"
+#include "services/core/clock.hpp"
+#include "services/dds/reader.hpp"
+#include "services/dds/topics.hpp"
+#include "services/dds/writer.hpp"
+#include "tests/support/dds_harness.hpp"
+#include "tests/support/process.hpp"
+
+namespace egomi::testing {
+namespace {
+
+using gripper::GripperSimulator;
+using gripper::SimulatorOptions;
+
+class GripperDds : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    SimulatorOptions o;
+    o.link_path = "/tmp/egomi-gripper-dds-" + std::to_string(getpid());
+    o.model.activation_s = 0.2;
+    o.model.object_raw = 120;
+    sim_ = std::make_unique<GripperSimulator>(o);
+    config_ = "/tmp/egomi-gripper-dds-" + std::to_string(getpid()) + ".yaml";
+    std::ofstream(config_) << "gripper_driver:\n  side: left\n  device: " << sim_->device_path()
+                           << "\ngripper_trigger:\n  rate_hz: 60\n  period_s: 1.0\n";
+    participant_ = dds::Participant::create(localhost_options(domain_.id(), "gripper_test"));
+    state_reader_ = std::make_unique<dds::Reader<msg::GripperState>>(
+        participant_, dds::topics::gripper_state("left"), dds::QosProfile::kSensor,
+        [this](const msg::GripperState& s, const dds::SampleMeta&) {
+          const std::lock_guard lock(mutex_);
+          last_ = s;
+          ++states_;
+        });
+    health_reader_ = std::make_unique<dds::Reader<msg::Health>>(
+        participant_, std::string(dds::topics::kHealth), dds::QosProfile::kSensor,
+        [this](const msg::Health& h, const dds::SampleMeta&) {
+          if (h.service() != "gripper_driver") return;
+          const std::lock_guard lock(mutex_);
+          health_ = h;
+        });
+    command_writer_ = std::make_unique<dds::Writer<msg::GripperCommand>>(
+        participant_, dds::topics::gripper_command("left"), dds::QosProfile::kCommand);
+    driver_ = std::make_unique<Process>(project_binary("egomi_gripper_driver"),
+                                        std::vector<std::string>{"--domain", domain_.str(), "--config", config_});
+  }
+
+  void TearDown() override {
+    if (driver_) {
+      EXPECT_EQ(driver_->terminate(10.0), std::optional<int>(0)) << driver_->stderr_text();
+    }
+    driver_.reset();
+    command_writer_.reset();
+    state_reader_.reset();
+    health_reader_.reset();
+    participant_.reset();
+    std::remove(config_.c_str());
+    EXPECT_EQ(shm_.added(), std::vector<std::string>{});
+  }
+
+  msg::GripperState last() {
+    const std::lock_guard lock(mutex_);
+    return last_;
+  }
+  bool state_is(const std::function<bool(const msg::GripperState&)>& p, double timeout_s) {
+    return wait_until([&] {
+      const std::lock_guard lock(mutex_);
+      return states_ > 0 && p(last_);
+    }, timeout_s);
+  }
+  uint64_t health_count(const std::string& reason) {
+    const std::lock_guard lock(mutex_);
+    for (const auto& e : health_.errors()) {
+      if (e.reason() == reason) return e.count();
+    }
+    return 0;
+  }
+  void send(float closure) {
+    msg::GripperCommand c;
+    c.stamp_ns(realtime_ns());
+    c.seq(seq_++);
+    c.closure(closure);
+    c.speed(1.0F);
+    c.force(0.5F);
+    command_writer_->write(c);
+  }
+  bool active() {
+    return state_is([](const msg::GripperState& s) {
+      return s.driver_state() == msg::LIFECYCLE_ACTIVE && s.activated();
+    }, 10.0);
+  }
+
+  const ShmSnapshot shm_;
+  const DomainLease domain_;
+  std::unique_ptr<GripperSimulator> sim_;
+  std::string config_;
+  std::shared_ptr<dds::Participant> participant_;
+  std::mutex mutex_;
+  msg::GripperState last_;
+  msg::Health health_;
+  uint64_t states_ = 0;
+  uint32_t seq_ = 0;
+  std::unique_ptr<dds::Reader<msg::GripperState>> state_reader_;
+  std::unique_ptr<dds::Reader<msg::Health>> health_reader_;
+  std::unique_ptr<dds::Writer<msg::GripperCommand>> command_writer_;
+  std::unique_ptr<Process> driver_;
+};
+
+TEST_F(GripperDds, CommandTopicMovesTheSimulatedFingersAndStateComesBack) {
+  ASSERT_TRUE(active()) << driver_->stderr_text();
+  ASSERT_TRUE(command_writer_->wait_for_readers(1, 10.0));
+  send(1.0F);
+  ASSERT_TRUE(state_is([](const msg::GripperState& s) { return s.object() == msg::GRIPPER_CONTACT_CLOSING; }, 5.0));
+  const msg::GripperState s = last();
+  EXPECT_EQ(s.position_raw(), 120);
+  EXPECT_EQ(s.requested_raw(), 228);
+  EXPECT_NEAR(s.closure(), (120.0 - 3.0) / 225.0, 1e-6);
+  EXPECT_EQ(sim_->status().gPO, 120);
+  EXPECT_EQ(s.fault_name(), "");
+  // A NaN closure moves nothing and is counted on health.
+  send(std::numeric_limits<float>::quiet_NaN());
+  ASSERT_TRUE(wait_until([&] { return health_count("nan_closure") == 1; }, 5.0));
+  EXPECT_EQ(sim_->command().rPR, 228);
+  send(0.0F);
+  ASSERT_TRUE(state_is([](const msg::GripperState& s2) {
+    return s2.object() == msg::GRIPPER_AT_POSITION && s2.position_raw() == 3;
+  }, 5.0));
+}
+
+TEST_F(GripperDds, MajorFaultHoldsErrorUntilGripperReset) {
+  ASSERT_TRUE(active()) << driver_->stderr_text();
+  sim_->inject_fault(gripper::kFaultOvercurrent);
+  ASSERT_TRUE(state_is([](const msg::GripperState& s) {
+    return s.driver_state() == msg::LIFECYCLE_ERROR && s.fault_name() == "overcurrent" && s.fault_code() == 0x0E;
+  }, 5.0));
+  Process reset(project_binary("egomi_gripper_reset"),
+                {"--domain", domain_.str(), "--side", "left", "--timeout-s", "10"});
+  EXPECT_EQ(reset.wait_exit(20.0), std::optional<int>(0)) << reset.stderr_text();
+  ASSERT_TRUE(active());
+  EXPECT_EQ(last().fault_name(), "");
+  EXPECT_EQ(sim_->status().gFLT, 0);
+}
+
+TEST_F(GripperDds, DriveByWireCommandsAtSixtyHertzReachTheGripperWithinOneBusCycle) {
+  ASSERT_TRUE(active()) << driver_->stderr_text();
+  sim_->set_object_raw(std::nullopt);
+  std::mutex m;
+  std::vector<std::pair<int64_t, float>> commands;  // stamp_ns, closure
+  dds::Reader<msg::GripperCommand> tap(participant_, dds::topics::gripper_command("left"),
+                                       dds::QosProfile::kCommand,
+                                       [&](const msg::GripperCommand& c, const dds::SampleMeta&) {
+                                         const std::lock_guard lock(m);
+                                         commands.emplace_back(c.stamp_ns(), c.closure());
+                                       });
+  sim_->clear_frames();
+  Process trigger(project_binary("egomi_gripper_trigger"),
+                  {"--domain", domain_.str(), "--config", config_, "--side", "left", "--duration-s", "3",
+                   "--wait-readers", "2"});
+  ASSERT_EQ(trigger.wait_exit(20.0), std::optional<int>(0)) << trigger.stderr_text();
+  ASSERT_TRUE(wait_until([&] { return sim_->frames().size() > 0; }, 1.0));
+  const auto frames = sim_->frames();
+  const std::lock_guard lock(m);
+  ASSERT_GE(commands.size(), 150U) << "fewer than 50 Hz of commands over 3 s";
+  const gripper::Calibration cal;
+  std::vector<double> lags_ms;
+  int missed = 0;
+  uint8_t previous = 255;
+  // The first commands may race the driver's discovery of the trigger's writer.
+  for (std::size_t i = 10; i + 1 < commands.size(); ++i) {
+    const uint8_t raw = cal.position_raw(commands[i].second);
+    if (raw == previous) continue;
+    previous = raw;
+    const auto hit = std::find_if(frames.begin(), frames.end(), [&](const gripper::ReceivedFrame& f) {
+      return f.command && f.command->rPR == raw && f.real_ns >= commands[i].first;
+    });
+    if (hit == frames.end() || hit->real_ns > commands[i + 1].first + 20'000'000) {
+      ++missed;
+      continue;
+    }
+    lags_ms.push_back(1e-6 * static_cast<double>(hit->real_ns - commands[i].first));
+  }
+  ASSERT_GT(lags_ms.size(), 100U);
+  std::sort(lags_ms.begin(), lags_ms.end());
+  const double median = lags_ms[lags_ms.size() / 2];
+  const double p95 = lags_ms[lags_ms.size() * 95 / 100];
+  // One bus cycle is 8 ms (125 Hz) plus the FC23 exchange (about 2.4 ms at 115200 baud).
+  EXPECT_LE(median, 10.5) << "median lag " << median << " ms";
+  EXPECT_LE(p95, 15.0) << "p95 lag " << p95 << " ms";
+  EXPECT_LE(missed, static_cast<int>(lags_ms.size() / 50)) << missed << " commands never reached the gripper";
+  std::printf("drive-by-wire: %zu commands, lag median %.2f ms p95 %.2f ms max %.2f ms, %d superseded\n",
+              commands.size(), median, p95, lags_ms.back(), missed);
+}
+
+// `./egomi gripper-sim` as a process: it announces its device, which answers the manual's
+// activation frame with the manual's reply, and stops cleanly on SIGTERM.
+TEST(GripperSimProcess, AnnouncesItsDeviceAndAnswersTheManualsFrames) {
+  const ShmSnapshot shm;
+  const DomainLease domain;
+  const std::string link = "/tmp/egomi-gripper-simproc-" + std::to_string(getpid());
+  {
+    Process sim(project_binary("egomi_gripper_sim"), {"--domain", domain.str(), "--link", link});
+    ASSERT_TRUE(sim.wait_for_output("gripper-sim: device " + link, 10.0)) << sim.stderr_text();
+    const int fd = ::open(link.c_str(), O_RDWR | O_NOCTTY);
+    ASSERT_GE(fd, 0);
+    termios tio{};
+    tcgetattr(fd, &tio);
+    cfmakeraw(&tio);
+    tcsetattr(fd, TCSANOW, &tio);
+    const gripper::Bytes activate = gripper::write_registers_request(
+        9, gripper::kCommandAddress, gripper::CommandRegisters::activate().to_registers());
+    ASSERT_EQ(::write(fd, activate.data(), activate.size()), static_cast<ssize_t>(activate.size()));
+    gripper::Bytes reply;
+    ASSERT_TRUE(wait_until([&] {
+      pollfd p{fd, POLLIN, 0};
+      if (::poll(&p, 1, 10) > 0) {
+        uint8_t buf[32];
+        const ssize_t n = ::read(fd, buf, sizeof(buf));
+        if (n > 0) reply.insert(reply.end(), buf, buf + n);
+      }
+      return reply.size() >= 8;
+    }, 2.0));
+    EXPECT_EQ(gripper::to_hex(reply), "09 10 03 E8 00 03 01 30");
+    ::close(fd);
+    EXPECT_EQ(sim.terminate(10.0), std::optional<int>(0));
+  }
+  EXPECT_FALSE(std::filesystem::exists(link));
+  EXPECT_EQ(shm.added(), std::vector<std::string>{});
+}
+
+}  // namespace
+}  // namespace egomi::testing
