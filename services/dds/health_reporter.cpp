@@ -19,6 +19,10 @@ std::string hostname() {
   return buf;
 }
 
+// The bounds of Health.idl's sequences.
+constexpr std::size_t kMaxLoops = 8;
+constexpr std::size_t kMaxErrorReasons = 64;
+
 std::string clipped(const std::string& s, std::size_t max) {
   return s.size() <= max ? s : s.substr(0, max);
 }
@@ -78,7 +82,7 @@ egomi::msg::Health HealthReporter::publish_now() {
     h.state(state_);
     h.message(clipped(message_, 160));
     for (auto& loop : loops_) {
-      if (h.loops().size() >= 8) break;
+      if (h.loops().size() >= kMaxLoops) break;
       const LoopSnapshot s = loop.snapshot();
       egomi::msg::LoopStats out;
       out.name(clipped(s.name, 32));
@@ -93,7 +97,7 @@ egomi::msg::Health HealthReporter::publish_now() {
     }
   }
   for (const auto& [reason, count] : errors_.snapshot()) {
-    if (h.errors().size() >= 32) break;
+    if (h.errors().size() >= kMaxErrorReasons) break;
     egomi::msg::ErrorCounter c;
     c.reason(clipped(reason, 48));
     c.count(count);

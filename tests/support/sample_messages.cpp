@@ -232,7 +232,7 @@ msg::Health make_sample(uint32_t seed) {
     l.overruns(f.u64());
     m.loops().push_back(l);
   }
-  for (int i = 0; i < 32; ++i) {
+  for (int i = 0; i < 64; ++i) {
     msg::ErrorCounter c;
     c.reason(f.text(48));
     c.count(f.u64());
