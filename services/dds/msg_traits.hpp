@@ -10,6 +10,7 @@
 #include "egomi_msgs/ImagePubSubTypes.h"
 #include "egomi_msgs/JointsPubSubTypes.h"
 #include "egomi_msgs/SparksPubSubTypes.h"
+#include "egomi_msgs/PromptPubSubTypes.h"
 #include "egomi_msgs/VrPubSubTypes.h"
 
 namespace egomi::dds {
@@ -36,6 +37,7 @@ EGOMI_DDS_MESSAGE(VrFrame)
 EGOMI_DDS_MESSAGE(KeyframeSet)
 EGOMI_DDS_MESSAGE(Health)
 EGOMI_DDS_MESSAGE(EStop)
+EGOMI_DDS_MESSAGE(Prompt)
 
 #undef EGOMI_DDS_MESSAGE
 

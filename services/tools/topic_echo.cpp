@@ -65,6 +65,8 @@ std::string describe(const msg::Health& m) {
   return out;
 }
 
+std::string describe(const msg::Prompt& m) { return "\"" + m.text().to_string() + "\""; }
+
 std::string describe(const msg::EStop& m) {
   return fmt::format("{} by {}: {}", m.engaged() ? "ENGAGED" : "released", m.source().to_string(),
                      m.reason().to_string());
@@ -96,7 +98,8 @@ std::vector<TopicEntry> topic_graph() {
       {std::string(topics::kTargetEe), "EeTarget", QosProfile::kCommand},
       {std::string(topics::kSparksKeyframes), "KeyframeSet", QosProfile::kImage},
       {std::string(topics::kHealth), "Health", QosProfile::kSensor},
-      {std::string(topics::kEStop), "EStop", QosProfile::kLatched}};
+      {std::string(topics::kEStop), "EStop", QosProfile::kLatched},
+      {std::string(topics::kPrompt), "Prompt", QosProfile::kLatched}};
   for (auto group : topics::kJointGroups) {
     g.push_back({topics::joint_state(group), "JointState", QosProfile::kSensor});
     g.push_back({topics::joint_command(group), "JointCommand", QosProfile::kCommand});
@@ -164,6 +167,7 @@ class TopicTool final : public egomi::dds::Service {
     else if (e.type == "EeTarget") add_reader<msg::EeTarget>(node, e, shutdown);
     else if (e.type == "Health") add_reader<msg::Health>(node, e, shutdown);
     else if (e.type == "EStop") add_reader<msg::EStop>(node, e, shutdown);
+    else if (e.type == "Prompt") add_reader<msg::Prompt>(node, e, shutdown);
     else if (e.type == "JointState") add_reader<msg::JointState>(node, e, shutdown);
     else if (e.type == "JointCommand") add_reader<msg::JointCommand>(node, e, shutdown);
     else if (e.type == "GripperCommand") add_reader<msg::GripperCommand>(node, e, shutdown);

@@ -11,6 +11,7 @@ namespace egomi::testing {
 using AllMessageTypes =
     ::testing::Types<msg::EeState, msg::EeTarget, msg::JointState, msg::JointCommand,
                      msg::GripperCommand, msg::GripperState, msg::VrFrame, msg::ImageVga,
-                     msg::ImageHd, msg::KeyframeSet, msg::Health, msg::EStop>;
+                     msg::ImageHd, msg::KeyframeSet, msg::Health, msg::EStop,
+                     msg::Prompt>;
 
 }  // namespace egomi::testing

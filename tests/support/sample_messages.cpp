@@ -254,4 +254,14 @@ msg::EStop make_sample(uint32_t seed) {
   return m;
 }
 
+template <>
+msg::Prompt make_sample(uint32_t seed) {
+  Filler f(seed);
+  msg::Prompt m;
+  m.stamp_ns(f.stamp());
+  m.seq(static_cast<uint32_t>(f.u64()));
+  m.text(f.text(1024));
+  return m;
+}
+
 }  // namespace egomi::testing

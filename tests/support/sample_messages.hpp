@@ -15,6 +15,7 @@
 #include "egomi_msgs/Health.h"
 #include "egomi_msgs/Image.h"
 #include "egomi_msgs/Joints.h"
+#include "egomi_msgs/Prompt.h"
 #include "egomi_msgs/Sparks.h"
 #include "egomi_msgs/Vr.h"
 
@@ -40,6 +41,7 @@ void for_each_message_type(Fn&& fn) {
   fn.template operator()<egomi::msg::KeyframeSet>("KeyframeSet");
   fn.template operator()<egomi::msg::Health>("Health");
   fn.template operator()<egomi::msg::EStop>("EStop");
+  fn.template operator()<egomi::msg::Prompt>("Prompt");
 }
 
 }  // namespace egomi::testing
