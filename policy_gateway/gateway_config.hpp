@@ -11,7 +11,8 @@
 // | server.backoff_initial_s / _max_s     | 0.1 / 5.0              | reconnect backoff                |
 // | observation.state_key                 | state                  | request key of the 29-D state    |
 // | observation.images_key                | images                 | "" puts images at top level      |
-// | observation.prompt_key / prompt       | prompt / ""            | "" key: no prompt                |
+// | observation.prompt_key / prompt       | prompt / ""            | "" key: no prompt; policy/prompt |
+// |                                       |                        | overrides the default            |
 // | observation.image_width_px/height_px  | 224 / 224              | resize-with-pad target           |
 // | observation.image_layout              | chw                    | chw or hwc                       |
 // | observation.state_dtype               | float32                | float32 or float64               |

@@ -11,6 +11,7 @@
 #include "egomi_msgs/EndEffector.h"
 #include "egomi_msgs/Gripper.h"
 #include "egomi_msgs/Image.h"
+#include "egomi_msgs/Prompt.h"
 #include "egomi_msgs/Sparks.h"
 #include "policy_gateway/backoff.hpp"
 #include "policy_gateway/openpi_client.hpp"
@@ -180,7 +181,10 @@ void PolicyGatewayService::inference_loop(dds::Node& node, ShutdownSignal& shutd
         ++i;
       }
     }
-    obs.prompt = config_.prompt;
+    {
+      const std::lock_guard lock(prompt_mutex_);
+      obs.prompt = prompt_;
+    }
     encode_observation(config_.keys, obs, request);
     last_send_mono_ns = monotonic_ns();
     std::vector<uint8_t> reply;
@@ -295,6 +299,7 @@ void PolicyGatewayService::control_loop(dds::Node& node, ShutdownSignal& shutdow
 
 int PolicyGatewayService::run(dds::Node& node, ShutdownSignal& shutdown) {
   ensembler_.emplace(config_.ensemble);
+  prompt_ = config_.prompt;
   const auto make_slot = [&](const std::string& key) {
     auto slot = std::make_unique<ImageSlot>();
     slot->key = key;
@@ -372,6 +377,15 @@ int PolicyGatewayService::run(dds::Node& node, ShutdownSignal& shutdown) {
         state_.ee_W = v;
         state_.stamp_ns = s.stamp_ns();
         ++state_.seq;
+      });
+  // Latched: a prompt set before the gateway started is delivered on discovery.
+  auto prompt_reader = node.reader<egomi::msg::Prompt>(
+      std::string(dds::topics::kPrompt), dds::QosProfile::kLatched,
+      [this](const egomi::msg::Prompt& p, const dds::SampleMeta&) {
+        std::string text = p.text().to_string();
+        const std::lock_guard lock(prompt_mutex_);
+        if (text != prompt_) spdlog::info("prompt is now \"{}\" (policy/prompt seq {})", text, p.seq());
+        prompt_ = std::move(text);
       });
   std::thread inference([&] {
     try {

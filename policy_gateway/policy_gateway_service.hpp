@@ -4,7 +4,8 @@
 //
 // Inputs (readers, Fast DDS listener threads): camera/{head,wrist_left,wrist_right} and
 // sparks/keyframes are resized-with-pad on arrival; state/ee is kept as it came (a frame of
-// the wrong rot6d layout is rejected: "state_layout_mismatch").
+// the wrong rot6d layout is rejected: "state_layout_mismatch"); policy/prompt (latched):
+// the newest prompt received replaces observation.prompt in every later observation.
 // Inference thread: connect (capped exponential backoff), then send the freshest
 // observation as soon as the previous reply arrived (or at inference.max_rate_hz); an
 // observation whose inputs are too old or too far apart is not sent ("stale_observation",
@@ -63,6 +64,8 @@ class PolicyGatewayService final : public dds::Service {
   std::vector<std::unique_ptr<ImageSlot>> keyframes_;  // newest keyframes, oldest first
   int64_t keyframe_set_stamp_ns_ = 0;
   StateSlot state_;
+  std::mutex prompt_mutex_;
+  std::string prompt_;  // observation.prompt until a policy/prompt sample arrives
   std::mutex ensembler_mutex_;
   std::optional<TemporalEnsembler> ensembler_;
 };

@@ -143,6 +143,7 @@ std::string ReplayServer::reply_for(std::string_view request, int64_t t_ns) {
   const std::lock_guard lock(inference_mutex_);
   const int64_t start_ns = monotonic_ns();
   const uint64_t n = requests_.fetch_add(1);
+  if (observer_) observer_(request);
   const math::EeVector state = request_state(request, options_.state_key);
   if (first_request_ns_ == 0) first_request_ns_ = t_ns;
   std::size_t frame = 0;

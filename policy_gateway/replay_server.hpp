@@ -15,7 +15,9 @@
 // connections): NaN actions, wrong shape, wrong dtype, truncated msgpack, str keys, a
 // traceback + close 1011, or slow replies for the first slow_first requests.
 //
-// Threading: run() accepts on the calling thread, one thread per connection.
+// Threading: run() accepts on the calling thread, one thread per connection. An observer set
+// with on_request() (tests: what did the gateway send?) is called with every request's
+// bytes under the inference mutex, before the reply is made.
 #pragma once
 
 #include <atomic>
@@ -62,6 +64,8 @@ class ReplayServer {
   // connection and joins their threads.
   void run(const std::function<bool()>& stop_requested);
   uint64_t requests_served() const { return requests_.load(); }
+  // Set before run(); the view is valid only during the call.
+  void on_request(std::function<void(std::string_view request)> observer) { observer_ = std::move(observer); }
 
  private:
   void session(int fd);
@@ -71,6 +75,7 @@ class ReplayServer {
   Episode episode_;
   int listen_fd_ = -1;
   std::mutex inference_mutex_;
+  std::function<void(std::string_view)> observer_;
   std::atomic<uint64_t> requests_{0};
   int64_t first_request_ns_ = 0;
   double prev_total_ms_ = -1.0;
