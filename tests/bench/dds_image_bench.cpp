@@ -232,7 +232,10 @@ int run_all(const std::string& self, const std::string& json_path, bool quick) {
       std::fprintf(stderr, "%-22s %zu/%d frames, %llu lost, %llu corrupt\n", c.c_str(),
                    r.latency_ms.size(), frames, static_cast<unsigned long long>(r.lost),
                    static_cast<unsigned long long>(r.corrupt));
-      all_ok = all_ok && r.corrupt == 0 && !r.latency_ms.empty();
+      // Corruption fails the run; so does our own paths delivering nothing. The default path
+      // may deliver nothing at all under load (reliable keep-last-1 fragments never finish):
+      // that is a measured property, reported in its rows, not a failure of the benchmark.
+      all_ok = all_ok && r.corrupt == 0 && (path.name == "default" || !r.latency_ms.empty());
       if (path.name == "default") default_median = median;
       using egomi::bench::BenchRow;
       BenchRow row = BenchRow::measured(c, "median_latency_ms", median, "ms");
@@ -243,6 +246,8 @@ int run_all(const std::string& self, const std::string& json_path, bool quick) {
       report.add(row);
       report.add(BenchRow::measured(c, "p99_latency_ms", p99, "ms"));
       report.add(BenchRow::measured(c, "cpu_per_frame_ms", r.cpu_per_frame_ms, "ms"));
+      report.add(BenchRow::measured(c, "delivered_frames", static_cast<double>(r.latency_ms.size()),
+                                    "frames"));
       report.add(BenchRow::measured(c, "lost_frames", static_cast<double>(r.lost), "frames"));
       if (path.name == "zero-copy" && w == 1280) {
         report.add(BenchRow::measured(c, "median_latency_ms", median, "ms")
@@ -256,7 +261,7 @@ int run_all(const std::string& self, const std::string& json_path, bool quick) {
                                               egomi::bench::percentile(floor_ms, 0.5), "ms"));
   report.print_table();
   if (!json_path.empty()) report.write_json(json_path);
-  if (!all_ok) std::fprintf(stderr, "dds-image: a path delivered no frame or a corrupt one\n");
+  if (!all_ok) std::fprintf(stderr, "dds-image: a corrupt frame, or shm-copy/zero-copy delivered none\n");
   return all_ok ? 0 : 1;
 }
 
