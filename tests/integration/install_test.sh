@@ -12,5 +12,7 @@ for f in bin/egomi bin/egomi_topic bin/egomi_demo_source share/egomi/dds/egomi_p
 done
 out=$(cd / && "$prefix/bin/egomi" topic --domain 0 list)
 grep -q 'egomi/state/ee *EeState' <<<"$out" || { echo "installed egomi topic list failed: $out"; exit 1; }
-"$prefix/bin/egomi" help | grep -q 'demo' || { echo "installed egomi help lacks demo"; exit 1; }
+# Captured first: `egomi help | grep -q` would race (grep exits, egomi gets SIGPIPE).
+help_out=$("$prefix/bin/egomi" help)
+grep -q '^  demo ' <<<"$help_out" || { echo "installed egomi help lacks demo: $help_out"; exit 1; }
 echo "install tree OK"
