@@ -10,7 +10,6 @@
 // received) and frames lost; and the OS floor, a pipe wake-up between two processes. The
 // publisher is a child process of this one (--role pub). Targets (issue 2): zero-copy median >= 10x lower than default; 720p
 // zero-copy median < 0.3 ms on this machine.
-#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -30,6 +29,7 @@
 #include "services/dds/reader.hpp"
 #include "services/dds/writer.hpp"
 #include "tests/bench/bench_report.hpp"
+#include "tests/bench/bench_options.hpp"
 #include "tests/support/dds_harness.hpp"
 #include "tests/support/process.hpp"
 
@@ -269,11 +269,10 @@ int run_all(const std::string& self, const std::string& json_path, bool quick) {
 
 int main(int argc, char** argv) {
   CLI::App app("Benchmark dds-image: image latency and CPU, zero-copy vs default", "dds-image");
-  std::string json_path, role = "main", path = "zero-copy", size = "640x480";
+  std::string role = "main", path = "zero-copy", size = "640x480";
   uint32_t domain = 0;
-  bool quick = false;
-  app.add_option("--json", json_path, "write the results here");
-  app.add_flag("--quick", quick, "a short run (CI smoke)");
+  egomi::bench::BenchOptions options;
+  egomi::bench::add_bench_options(app, options);
   app.add_option("--role", role, "main, or pub (internal: the publisher child)");
   app.add_option("--domain", domain, "internal: DDS domain of the pub role");
   app.add_option("--path", path, "internal: default, shm-copy, zero-copy");
@@ -285,5 +284,5 @@ int main(int argc, char** argv) {
     return vga ? run_publisher<msg::ImageVga>(domain, path_named(path), 640, 480, 30.0)
                : run_publisher<msg::ImageHd>(domain, path_named(path), 1280, 720, 30.0);
   }
-  return run_all(self, json_path, quick);
+  return run_all(self, options.json_path, options.quick);
 }

@@ -5,7 +5,6 @@
 //    for the same 8 + 11 bytes computed in this run;
 //  - command: a new closure at a random phase of the cycle until the status echoes it
 //    (gPR): round trip, and the FC23 exchange alone next to its 17 + 11 byte minimum.
-#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -19,6 +18,7 @@
 #include "gripper_driver/modbus_rtu.hpp"
 #include "services/core/clock.hpp"
 #include "tests/bench/bench_report.hpp"
+#include "tests/bench/bench_options.hpp"
 
 namespace {
 
@@ -133,14 +133,12 @@ CommandResult run_commands(int count, const std::string& link) {
 
 int main(int argc, char** argv) {
   CLI::App app("Benchmark gripper: Robotiq 2F-85 driver round trip and poll rate on a pty", "gripper");
-  std::string json_path;
-  bool quick = false;
-  app.add_option("--json", json_path, "write the results here");
-  app.add_flag("--quick", quick, "a short run (CI smoke)");
+  egomi::bench::BenchOptions options;
+  egomi::bench::add_bench_options(app, options);
   CLI11_PARSE(app, argc, argv);
   const std::string link = "/tmp/egomi-gripper-bench-" + std::to_string(getpid());
-  const double poll_s = quick ? 1.0 : 10.0;
-  const int commands = quick ? 50 : 500;
+  const double poll_s = options.quick ? 1.0 : 10.0;
+  const int commands = options.quick ? 50 : 500;
 
   // The bus minimum for the same frames, computed here from the frames the driver sends.
   const Registers cmd = CommandRegisters::go_to(100, 255, 128).to_registers();
@@ -179,7 +177,7 @@ int main(int argc, char** argv) {
   report.add(BenchRow::measured("command FC23", "exchange_median_ms", percentile(c.exchange_ms, 0.5), "ms")
                  .against(bus_rw, rw_min_ms));
   report.print_table();
-  if (!json_path.empty()) report.write_json(json_path);
+  if (!options.json_path.empty()) report.write_json(options.json_path);
   if (!ok) std::fprintf(stderr, "gripper: a case produced no data or lost a command\n");
   return ok ? 0 : 1;
 }

@@ -5,7 +5,6 @@
 // 1 mm and 0.01 rad of the target (checked with our FK). Chains: 7-DoF right arm (torso
 // fixed), 20-DoF body (KDL has no two-tip chain solver: it runs the 13-DoF torso + right
 // arm chain of the same targets), 6-DoF neck with the camera offset.
-#include <CLI/CLI.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolverpos_nr_jl.hpp>
 #include <kdl/chainiksolvervel_pinv.hpp>
@@ -19,6 +18,7 @@
 #include "ik_svc/ik_solver.hpp"
 #include "services/math/se3.hpp"
 #include "tests/bench/bench_report.hpp"
+#include "tests/bench/bench_options.hpp"
 #include "tests/unit/ik_svc/kdl_reference.hpp"
 
 namespace egomi::ik {
@@ -278,10 +278,8 @@ int run_all(const std::string& json_path, bool quick) {
 
 int main(int argc, char** argv) {
   CLI::App app("Benchmark ik: our NLopt IK beside KDL ChainIkSolverPos_NR_JL", "ik");
-  std::string json_path;
-  bool quick = false;
-  app.add_option("--json", json_path, "write the results here");
-  app.add_flag("--quick", quick, "a short run (CI smoke)");
+  egomi::bench::BenchOptions options;
+  egomi::bench::add_bench_options(app, options);
   CLI11_PARSE(app, argc, argv);
-  return egomi::ik::run_all(json_path, quick);
+  return egomi::ik::run_all(options.json_path, options.quick);
 }

@@ -7,7 +7,6 @@
 //    vs a 1-byte TCP ping-pong on loopback (the OS floor);
 //  - 25 Hz tick lateness (the gateway's scheduling: ShutdownSignal::wait_for to the next
 //    multiple of 40 ms of CLOCK_REALTIME) while inference runs vs with nothing else running.
-#include <CLI/CLI.hpp>
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -29,6 +28,7 @@
 #include "services/dds/writer.hpp"
 #include "services/math/ee_vector.hpp"
 #include "tests/bench/bench_report.hpp"
+#include "tests/bench/bench_options.hpp"
 #include "tests/support/dds_harness.hpp"
 #include "tests/support/process.hpp"
 
@@ -169,12 +169,10 @@ double tick_lateness_p99_ms(ShutdownSignal& signal, int ticks) {
 int main(int argc, char** argv) {
   ShutdownSignal signal;
   CLI::App app("Benchmark gateway: ensembling, encoding, round trip, tick jitter", "gateway");
-  std::string json_path;
-  bool quick = false;
-  app.add_option("--json", json_path, "write the results here");
-  app.add_flag("--quick", quick, "a short run (CI smoke)");
+  egomi::bench::BenchOptions options;
+  egomi::bench::add_bench_options(app, options);
   CLI11_PARSE(app, argc, argv);
-  const int n = quick ? 200 : 5000;
+  const int n = options.quick ? 200 : 5000;
   bench::BenchReport report("gateway");
 
   const testing::DomainLease domain;
@@ -191,7 +189,7 @@ int main(int argc, char** argv) {
   std::vector<uint8_t> copy(5 * 3 * 224 * 224 + 29 * 4);
   std::vector<double> enc_ms;
   std::vector<double> cpy_ms;
-  for (int i = 0; i < (quick ? 50 : 1000); ++i) {
+  for (int i = 0; i < (options.quick ? 50 : 1000); ++i) {
     int64_t a = monotonic_ns();
     encode_observation(ObservationKeys{}, obs.view, buf);
     enc_ms.push_back(static_cast<double>(monotonic_ns() - a) * 1e-6);
@@ -220,7 +218,7 @@ int main(int argc, char** argv) {
   OpenpiClient client(client_options(url, 2.0, 2.0));
   client.connect();
   std::vector<double> rtt_ms;
-  for (int i = 0; i < (quick ? 20 : 500); ++i) {
+  for (int i = 0; i < (options.quick ? 20 : 500); ++i) {
     const int64_t a = monotonic_ns();
     const auto reply = client.infer(buf.data(), buf.size());
     rtt_ms.push_back(static_cast<double>(monotonic_ns() - a) * 1e-6);
@@ -231,7 +229,7 @@ int main(int argc, char** argv) {
   }
   const double rtt = percentile(rtt_ms, 0.5);
   report.add(BenchRow::measured("round trip vs replay server (0 ms latency)", "median", rtt, "ms")
-                 .against("1-byte TCP ping-pong on loopback", tcp_floor_ms(quick ? 100 : 2000))
+                 .against("1-byte TCP ping-pong on loopback", tcp_floor_ms(options.quick ? 100 : 2000))
                  .with_target("<= 0.4 ms median", rtt <= 0.4));
 
   client.disconnect();
@@ -244,7 +242,7 @@ int main(int argc, char** argv) {
   const std::string out2 = gpu_like.stdout_text();
   OpenpiClient slow_client(client_options("ws://127.0.0.1:" + out2.substr(out2.rfind(':') + 1, out2.find('\n', out2.rfind(':')) - out2.rfind(':') - 1), 2.0, 2.0));
   slow_client.connect();
-  const int ticks = quick ? 25 : 250;
+  const int ticks = options.quick ? 25 : 250;
   const double idle_p99 = tick_lateness_p99_ms(signal, ticks);
   std::atomic<bool> stop{false};
   std::atomic<int> inferences{0};
@@ -265,6 +263,6 @@ int main(int argc, char** argv) {
   slow_client.disconnect();
   gpu_like.terminate(5.0);
   report.print_table();
-  if (!json_path.empty()) report.write_json(json_path);
+  if (!options.json_path.empty()) report.write_json(options.json_path);
   return 0;
 }
