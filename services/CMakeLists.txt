@@ -4,3 +4,10 @@ add_subdirectory(config)
 add_subdirectory(core)
 add_subdirectory(dds)
 add_subdirectory(tools)
+# CAN transports (can/), Damiao motor protocol and simulator (dm/), the motor chain runtime
+# the joint drivers share (motors/).
+foreach(dir can dm motors)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
