@@ -11,6 +11,7 @@
 #include "egomi_msgs/JointsPubSubTypes.h"
 #include "egomi_msgs/SparksPubSubTypes.h"
 #include "egomi_msgs/PromptPubSubTypes.h"
+#include "egomi_msgs/ResetPubSubTypes.h"
 #include "egomi_msgs/VrPubSubTypes.h"
 
 namespace egomi::dds {
@@ -38,6 +39,7 @@ EGOMI_DDS_MESSAGE(KeyframeSet)
 EGOMI_DDS_MESSAGE(Health)
 EGOMI_DDS_MESSAGE(EStop)
 EGOMI_DDS_MESSAGE(Prompt)
+EGOMI_DDS_MESSAGE(DriverReset)
 
 #undef EGOMI_DDS_MESSAGE
 

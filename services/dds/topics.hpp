@@ -19,6 +19,7 @@ inline constexpr std::string_view kSparksKeyframes = "sparks/keyframes";      //
 inline constexpr std::string_view kHealth = "health";                         // Health
 inline constexpr std::string_view kEStop = "system/estop";                    // EStop
 inline constexpr std::string_view kPrompt = "policy/prompt";                  // Prompt
+inline constexpr std::string_view kReset = "system/reset";                    // DriverReset
 
 // Joint groups: joints/{group}/state (JointState), joints/{group}/command (JointCommand).
 inline constexpr std::string_view kJointGroups[] = {"torso", "arm_left", "arm_right", "neck"};

@@ -67,6 +67,11 @@ std::string describe(const msg::Health& m) {
 
 std::string describe(const msg::Prompt& m) { return "\"" + m.text().to_string() + "\""; }
 
+std::string describe(const msg::DriverReset& m) {
+  return fmt::format("reset {} by {}: {}", m.target().to_string(), m.source().to_string(),
+                     m.reason().to_string());
+}
+
 std::string describe(const msg::EStop& m) {
   return fmt::format("{} by {}: {}", m.engaged() ? "ENGAGED" : "released", m.source().to_string(),
                      m.reason().to_string());
@@ -99,7 +104,8 @@ std::vector<TopicEntry> topic_graph() {
       {std::string(topics::kSparksKeyframes), "KeyframeSet", QosProfile::kImage},
       {std::string(topics::kHealth), "Health", QosProfile::kSensor},
       {std::string(topics::kEStop), "EStop", QosProfile::kLatched},
-      {std::string(topics::kPrompt), "Prompt", QosProfile::kLatched}};
+      {std::string(topics::kPrompt), "Prompt", QosProfile::kLatched},
+      {std::string(topics::kReset), "DriverReset", QosProfile::kCommand}};
   for (auto group : topics::kJointGroups) {
     g.push_back({topics::joint_state(group), "JointState", QosProfile::kSensor});
     g.push_back({topics::joint_command(group), "JointCommand", QosProfile::kCommand});
@@ -168,6 +174,7 @@ class TopicTool final : public egomi::dds::Service {
     else if (e.type == "Health") add_reader<msg::Health>(node, e, shutdown);
     else if (e.type == "EStop") add_reader<msg::EStop>(node, e, shutdown);
     else if (e.type == "Prompt") add_reader<msg::Prompt>(node, e, shutdown);
+    else if (e.type == "DriverReset") add_reader<msg::DriverReset>(node, e, shutdown);
     else if (e.type == "JointState") add_reader<msg::JointState>(node, e, shutdown);
     else if (e.type == "JointCommand") add_reader<msg::JointCommand>(node, e, shutdown);
     else if (e.type == "GripperCommand") add_reader<msg::GripperCommand>(node, e, shutdown);

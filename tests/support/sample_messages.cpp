@@ -264,4 +264,16 @@ msg::Prompt make_sample(uint32_t seed) {
   return m;
 }
 
+template <>
+msg::DriverReset make_sample(uint32_t seed) {
+  Filler f(seed);
+  msg::DriverReset m;
+  m.stamp_ns(f.stamp());
+  m.seq(static_cast<uint32_t>(f.u64()));
+  m.target(f.text(32));
+  m.source(f.text(48));
+  m.reason(f.text(128));
+  return m;
+}
+
 }  // namespace egomi::testing

@@ -16,6 +16,7 @@
 #include "egomi_msgs/Image.h"
 #include "egomi_msgs/Joints.h"
 #include "egomi_msgs/Prompt.h"
+#include "egomi_msgs/Reset.h"
 #include "egomi_msgs/Sparks.h"
 #include "egomi_msgs/Vr.h"
 
@@ -42,6 +43,7 @@ void for_each_message_type(Fn&& fn) {
   fn.template operator()<egomi::msg::Health>("Health");
   fn.template operator()<egomi::msg::EStop>("EStop");
   fn.template operator()<egomi::msg::Prompt>("Prompt");
+  fn.template operator()<egomi::msg::DriverReset>("DriverReset");
 }
 
 }  // namespace egomi::testing
