@@ -2,16 +2,14 @@
 // Prints the device path to open, then takes commands on stdin, one per line:
 //   fault 0x0E | clear | object 120 | object none | unplug | replug | status
 // Flags set the keys' defaults; the config section (gripper_sim) overrides them.
-#include <poll.h>
-#include <unistd.h>
 
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
-#include <iostream>
 #include <sstream>
 
 #include "gripper_driver/gripper_simulator.hpp"
+#include "services/core/stdin_commands.hpp"
 #include "services/dds/service_main.hpp"
 
 namespace {
@@ -50,25 +48,9 @@ class GripperSimService final : public egomi::dds::Service {
     std::printf("gripper-sim: device %s (slave %d, %d baud)\n", sim.device_path().c_str(), o_.slave, o_.baud);
     std::fflush(stdout);
     node.ready();
-    bool stdin_open = true;
-    std::string line;
-    while (!shutdown.requested()) {
-      if (!stdin_open) {
-        shutdown.wait_for(0.5);
-        continue;
-      }
-      pollfd p{STDIN_FILENO, POLLIN, 0};
-      if (::poll(&p, 1, 100) <= 0) continue;
-      if (!std::getline(std::cin, line)) {
-        stdin_open = false;
-        continue;
-      }
-      try {
-        handle(sim, line);
-      } catch (const std::exception& e) {
-        spdlog::warn("bad command '{}': {}", line, e.what());
-      }
-    }
+    egomi::run_stdin_commands(
+        shutdown, [&](const std::string& line) { handle(sim, line); },
+        [](const std::string& line, const std::exception& e) { spdlog::warn("bad command '{}': {}", line, e.what()); });
     return 0;
   }
 

@@ -4,7 +4,6 @@
 #include <linux/can.h>
 #include <linux/can/raw.h>
 #include <net/if.h>
-#include <poll.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
 
@@ -14,6 +13,7 @@
 #include <vector>
 
 #include "services/can/bus_url.hpp"
+#include "services/can/poll_wait.hpp"
 #include "services/core/clock.hpp"
 
 namespace egomi::can {
@@ -208,24 +208,19 @@ RecvStatus SocketCanBus::receive(CanFrame* frame, int64_t deadline_ns) {
       counters_.receive_errors.fetch_add(1, std::memory_order_relaxed);
       return RecvStatus::kError;
     }
-    const int64_t remaining_ns = deadline_ns - monotonic_ns();
-    if (remaining_ns <= 0) {
-      return RecvStatus::kTimeout;
-    }
-    pollfd pfd{fd_.get(), POLLIN, 0};
-    const timespec wait{static_cast<time_t>(remaining_ns / 1'000'000'000),
-                        static_cast<long>(remaining_ns % 1'000'000'000)};
-    const int ready = ::ppoll(&pfd, 1, &wait, nullptr);
-    if (ready < 0 && errno != EINTR) {
-      fail("ppoll", errno);
-      counters_.receive_errors.fetch_add(1, std::memory_order_relaxed);
-      return RecvStatus::kError;
-    }
-    if (ready > 0 && (pfd.revents & (POLLERR | POLLHUP | POLLNVAL)) != 0 &&
-        (pfd.revents & POLLIN) == 0) {
-      last_error_ = name_ + ": socket reports an error or hang-up (interface down?)";
-      counters_.receive_errors.fetch_add(1, std::memory_order_relaxed);
-      return RecvStatus::kError;
+    switch (wait_readable(fd_.get(), deadline_ns)) {
+      case WaitResult::kReadable:
+        continue;
+      case WaitResult::kTimeout:
+        return RecvStatus::kTimeout;
+      case WaitResult::kFailed:
+        fail("ppoll", errno);
+        counters_.receive_errors.fetch_add(1, std::memory_order_relaxed);
+        return RecvStatus::kError;
+      case WaitResult::kHangup:
+        last_error_ = name_ + ": socket reports an error or hang-up (interface down?)";
+        counters_.receive_errors.fetch_add(1, std::memory_order_relaxed);
+        return RecvStatus::kError;
     }
   }
 }

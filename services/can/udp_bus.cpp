@@ -2,7 +2,6 @@
 #include "services/can/udp_bus.hpp"
 
 #include <arpa/inet.h>
-#include <poll.h>
 #include <sys/socket.h>
 
 #include <cerrno>
@@ -12,6 +11,7 @@
 
 #include "services/can/bus_url.hpp"
 #include "services/can/can_filter.hpp"
+#include "services/can/poll_wait.hpp"
 #include "services/core/clock.hpp"
 
 namespace egomi::can {
@@ -245,18 +245,19 @@ RecvStatus UdpBus::receive(CanFrame* frame, int64_t deadline_ns) {
       counters_.receive_errors.fetch_add(1, std::memory_order_relaxed);
       return RecvStatus::kError;
     }
-    const int64_t remaining_ns = deadline_ns - monotonic_ns();
-    if (remaining_ns <= 0) {
-      return RecvStatus::kTimeout;
-    }
-    pollfd pfd{rx_fd_.get(), POLLIN, 0};
-    const timespec wait{static_cast<time_t>(remaining_ns / 1'000'000'000),
-                        static_cast<long>(remaining_ns % 1'000'000'000)};
-    const int ready = ::ppoll(&pfd, 1, &wait, nullptr);
-    if (ready < 0 && errno != EINTR) {
-      fail("ppoll", errno);
-      counters_.receive_errors.fetch_add(1, std::memory_order_relaxed);
-      return RecvStatus::kError;
+    switch (wait_readable(rx_fd_.get(), deadline_ns)) {
+      case WaitResult::kReadable:
+        continue;
+      case WaitResult::kTimeout:
+        return RecvStatus::kTimeout;
+      case WaitResult::kFailed:
+        fail("ppoll", errno);
+        counters_.receive_errors.fetch_add(1, std::memory_order_relaxed);
+        return RecvStatus::kError;
+      case WaitResult::kHangup:
+        last_error_ = name_ + ": socket reports an error or hang-up";
+        counters_.receive_errors.fetch_add(1, std::memory_order_relaxed);
+        return RecvStatus::kError;
     }
   }
 }

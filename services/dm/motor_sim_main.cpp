@@ -11,16 +11,14 @@
 //   status                  one line per motor
 // Every command is acknowledged on stdout ("motor-sim: ok ..." or "motor-sim: error ...").
 // Flags set the keys' defaults; the config section (motor_sim) overrides them.
-#include <poll.h>
-#include <unistd.h>
 
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
-#include <iostream>
 #include <sstream>
 
 #include "services/can/bus_url.hpp"
+#include "services/core/stdin_commands.hpp"
 #include "services/dds/service_main.hpp"
 #include "services/dm/motor_spec.hpp"
 #include "services/dm/sim_bus_runner.hpp"
@@ -109,25 +107,9 @@ class MotorSimService final : public egomi::dds::Service {
                 describe_motor_list(o_.bank.motors).c_str());
     std::fflush(stdout);
     node.ready();
-    bool stdin_open = true;
-    std::string line;
-    while (!shutdown.requested()) {
-      if (!stdin_open) {
-        shutdown.wait_for(0.5);
-        continue;
-      }
-      pollfd p{STDIN_FILENO, POLLIN, 0};
-      if (::poll(&p, 1, 100) <= 0) continue;
-      if (!std::getline(std::cin, line)) {
-        stdin_open = false;
-        continue;
-      }
-      try {
-        handle(*sim, line);
-      } catch (const std::exception& e) {
-        reply(false, "'" + line + "': " + e.what());
-      }
-    }
+    egomi::run_stdin_commands(
+        shutdown, [&](const std::string& line) { handle(*sim, line); },
+        [](const std::string& line, const std::exception& e) { reply(false, "'" + line + "': " + e.what()); });
     sim->stop();
     const auto c = sim->counters();
     spdlog::info("motor-sim: received {} frames, sent {}, send errors {}, receive errors {}, worst send lateness {} us",
