@@ -1,0 +1,160 @@
+// The scripted operator: key poses per task, joined by minimum-jerk interpolation
+// (operator_script.hpp).
+#include "capture_svc/synth/operator_script.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace egomi::capture {
+
+namespace {
+
+// Orientation of a camera or a grip looking along `forward` with z of the result up-ish:
+// x forward, y left, z up (the robot convention for tools and the head camera).
+Eigen::Isometry3d looking(const Eigen::Vector3d& p_W, double yaw_rad, double pitch_rad) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = (Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(pitch_rad, Eigen::Vector3d::UnitY()))
+                   .toRotationMatrix();
+  X.translation() = p_W;
+  return X;
+}
+
+// Minimum-jerk blend 0..1.
+double min_jerk(double s) {
+  s = std::clamp(s, 0.0, 1.0);
+  return s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+}
+
+Eigen::Isometry3d blend(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double s) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = a.translation() + s * (b.translation() - a.translation());
+  X.linear() = Eigen::Quaterniond(a.linear()).slerp(s, Eigen::Quaterniond(b.linear())).toRotationMatrix();
+  return X;
+}
+
+const char* const kColours[] = {"red", "green", "blue", "yellow"};
+
+constexpr double kHeadHeight_m = 1.55;
+constexpr double kHandHeight_m = 1.0;
+constexpr double kHover_m = 0.15;       // above an object before the grasp
+constexpr double kGraspHeight_m = 0.06;  // grip centre above the can's base
+
+}  // namespace
+
+const char* task_name(SynthTask task) {
+  return task == SynthTask::kTabletopTransfer ? "tabletop_transfer" : "memory";
+}
+
+OperatorScript::OperatorScript(SynthTask task, uint32_t seed) : task_(task), seed_(seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> jitter(-0.03, 0.03);
+  std::uniform_real_distribution<double> scale(0.9, 1.1);
+  time_scale_ = scale(rng);
+  for (int i = 0; i < 3; ++i) {
+    scene_.cans_W.push_back(Eigen::Vector3d(0.6 + jitter(rng), -0.15 + 0.15 * i + jitter(rng), scene_.table_height_m));
+    scene_.can_colours.emplace_back(kColours[i]);
+  }
+  scene_.side_can_colour = kColours[std::uniform_int_distribution<int>(0, 2)(rng)];
+  scene_.side_can_W += Eigen::Vector3d(jitter(rng), jitter(rng), 0.0);
+  OperatorSample rest;
+  rest.X_WH = looking({0.0, 0.0, kHeadHeight_m}, 0.0, 0.5);
+  rest.X_WL = looking({0.25, 0.25, kHandHeight_m}, 0.0, 0.6);
+  rest.X_WR = looking({0.25, -0.25, kHandHeight_m}, 0.0, 0.6);
+  keys_.push_back({0.0, rest});
+  if (task == SynthTask::kTabletopTransfer) {
+    build_transfer();
+  } else {
+    build_memory();
+  }
+}
+
+void OperatorScript::add(double dt_s, const OperatorSample& pose) {
+  keys_.push_back({keys_.back().t_s + dt_s * time_scale_, pose});
+}
+
+void OperatorScript::build_transfer() {
+  prompt_ = "pick up the can and put it in the left bin";
+  const Eigen::Vector3d can = scene_.cans_W[0];
+  OperatorSample s = last();
+  for (double yaw : {0.35, -0.35, 0.0}) {  // scan the table
+    s.X_WH = looking({0.0, 0.0, kHeadHeight_m}, yaw, 0.6);
+    add(0.8, s);
+  }
+  s.X_WH = looking({0.05, 0.0, kHeadHeight_m}, std::atan2(can.y(), can.x()), 0.7);
+  s.X_WR = looking(can + Eigen::Vector3d(0, 0, kHover_m + kGraspHeight_m), 0.0, 0.3);
+  add(1.2, s);
+  s.X_WR = looking(can + Eigen::Vector3d(0, 0, kGraspHeight_m), 0.0, 0.3);
+  add(0.6, s);
+  s.trigger_right = 1.0;
+  add(0.4, s);
+  const Eigen::Vector3d handover{0.45, 0.0, kHandHeight_m + 0.05};
+  s.X_WR = looking(handover + Eigen::Vector3d(0, -0.04, 0), 0.3, 0.0);
+  s.X_WH = looking({0.05, 0.0, kHeadHeight_m}, 0.0, 0.6);
+  add(1.2, s);
+  s.X_WL = looking(handover + Eigen::Vector3d(0, 0.04, 0), -0.3, 0.0);
+  add(1.0, s);
+  s.trigger_left = 1.0;
+  add(0.4, s);
+  s.trigger_right = 0.0;
+  add(0.4, s);
+  s.X_WR = looking({0.25, -0.25, kHandHeight_m}, 0.0, 0.6);
+  s.X_WL = looking(scene_.bin_left_W + Eigen::Vector3d(0, 0, 0.25), 0.0, 0.5);
+  s.X_WH = looking({0.05, 0.05, kHeadHeight_m}, std::atan2(scene_.bin_left_W.y(), scene_.bin_left_W.x()), 0.7);
+  add(1.4, s);
+  s.trigger_left = 0.0;
+  add(0.5, s);
+  s.X_WL = looking({0.25, 0.25, kHandHeight_m}, 0.0, 0.6);
+  s.X_WH = looking({0.0, 0.0, kHeadHeight_m}, 0.0, 0.5);
+  add(1.0, s);
+}
+
+void OperatorScript::build_memory() {
+  prompt_ = "look at the can on the side table, then put the can of the same colour in the right bin";
+  const auto it = std::find(scene_.can_colours.begin(), scene_.can_colours.end(), scene_.side_can_colour);
+  const Eigen::Vector3d can = scene_.cans_W[static_cast<std::size_t>(it - scene_.can_colours.begin())];
+  OperatorSample s = last();
+  const Eigen::Vector3d d = scene_.side_can_W - Eigen::Vector3d(0, 0, kHeadHeight_m);
+  s.X_WH = looking({0.0, 0.02, kHeadHeight_m}, std::atan2(d.y(), d.x()), 0.6);  // look left
+  add(1.2, s);
+  add(1.0, s);  // hold: remember the colour
+  s.X_WH = looking({0.05, 0.0, kHeadHeight_m}, 0.0, 0.65);  // back to the table
+  add(1.2, s);
+  s.X_WH = looking({0.05, 0.0, kHeadHeight_m}, std::atan2(can.y(), can.x()), 0.7);
+  s.X_WR = looking(can + Eigen::Vector3d(0, 0, kHover_m + kGraspHeight_m), 0.0, 0.3);
+  add(1.3, s);
+  s.X_WR = looking(can + Eigen::Vector3d(0, 0, kGraspHeight_m), 0.0, 0.3);
+  add(0.6, s);
+  s.trigger_right = 1.0;
+  add(0.4, s);
+  s.X_WR = looking(scene_.bin_right_W + Eigen::Vector3d(0, 0, 0.25), 0.0, 0.5);
+  s.X_WH = looking({0.05, -0.05, kHeadHeight_m}, std::atan2(scene_.bin_right_W.y(), scene_.bin_right_W.x()), 0.7);
+  add(1.4, s);
+  s.trigger_right = 0.0;
+  add(0.5, s);
+  s.X_WR = looking({0.25, -0.25, kHandHeight_m}, 0.0, 0.6);
+  s.X_WH = looking({0.0, 0.0, kHeadHeight_m}, 0.0, 0.5);
+  add(1.0, s);
+}
+
+double OperatorScript::duration_s() const { return keys_.back().t_s; }
+
+OperatorSample OperatorScript::sample(double t_s) const {
+  t_s = std::clamp(t_s, 0.0, duration_s());
+  const auto next = std::upper_bound(keys_.begin(), keys_.end(), t_s,
+                                     [](double t, const Key& k) { return t < k.t_s; });
+  if (next == keys_.end()) return keys_.back().pose;
+  const Key& b = *next;
+  const Key& a = *(next - 1);
+  const double s = min_jerk((t_s - a.t_s) / (b.t_s - a.t_s));
+  OperatorSample out;
+  out.X_WH = blend(a.pose.X_WH, b.pose.X_WH, s);
+  out.X_WL = blend(a.pose.X_WL, b.pose.X_WL, s);
+  out.X_WR = blend(a.pose.X_WR, b.pose.X_WR, s);
+  out.trigger_left = a.pose.trigger_left + s * (b.pose.trigger_left - a.pose.trigger_left);
+  out.trigger_right = a.pose.trigger_right + s * (b.pose.trigger_right - a.pose.trigger_right);
+  return out;
+}
+
+}  // namespace egomi::capture

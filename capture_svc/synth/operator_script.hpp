@@ -1,0 +1,80 @@
+// The scripted operator of `./egomi synth`: what a human demonstrator's head and hands do
+// during one of the paper's tasks, as a deterministic function of time and seed, so that raw
+// episodes can be produced without a person (through the real recorder and the simulated
+// cameras) to test the conversion pipeline and the policy stack end to end.
+//
+// Tasks (world frame = robot base frame: z up, x forward; the operator stands at the origin
+// facing +x, the table in front, a side table to the left):
+//   kTabletopTransfer  scan the table, the right hand picks a can, hands it to the left
+//                      hand, the left hand drops it in the left bin;
+//   kMemory            look left at the side table (a can of some colour stands there),
+//                      look back, the right hand picks the can of that colour from the table
+//                      and drops it in the right bin.
+// The seed jitters object positions (a few cm), durations (±10 %) and the hands' paths; the
+// same seed gives the same episode to the bit.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace egomi::capture {
+
+enum class SynthTask { kTabletopTransfer, kMemory };
+const char* task_name(SynthTask task);  // "tabletop_transfer", "memory"
+
+// Where things are, world frame, metres. The simulated cameras render the same layout.
+struct SceneLayout {
+  double table_height_m = 0.75;
+  Eigen::Vector3d table_center_W{0.65, 0.0, 0.75};
+  Eigen::Vector3d side_table_center_W{0.1, 0.85, 0.70};
+  Eigen::Vector3d bin_left_W{0.55, 0.35, 0.75};
+  Eigen::Vector3d bin_right_W{0.55, -0.35, 0.75};
+  std::vector<Eigen::Vector3d> cans_W;        // on the table, base of each can
+  std::vector<std::string> can_colours;       // one per can ("red", "green", ...)
+  Eigen::Vector3d side_can_W{0.1, 0.85, 0.70};
+  std::string side_can_colour = "red";
+};
+
+// One instant of the operator. Poses are world-frame: X_WH the head (camera) pose, X_WL and
+// X_WR the grip poses of the left and right controllers; triggers 0 (open) .. 1 (closed).
+struct OperatorSample {
+  Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_WL = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_WR = Eigen::Isometry3d::Identity();
+  double trigger_left = 0.0;
+  double trigger_right = 0.0;
+};
+
+class OperatorScript {
+ public:
+  OperatorScript(SynthTask task, uint32_t seed);
+
+  SynthTask task() const { return task_; }
+  uint32_t seed() const { return seed_; }
+  const SceneLayout& scene() const { return scene_; }
+  const std::string& prompt() const { return prompt_; }  // the task's language instruction
+  double duration_s() const;
+  // The operator at t_s since the episode's start, clamped to [0, duration_s()].
+  OperatorSample sample(double t_s) const;
+
+ private:
+  struct Key {
+    double t_s;
+    OperatorSample pose;
+  };
+  void add(double dt_s, const OperatorSample& pose);
+  OperatorSample last() const { return keys_.back().pose; }
+  void build_transfer();
+  void build_memory();
+
+  SynthTask task_;
+  uint32_t seed_;
+  SceneLayout scene_;
+  std::string prompt_;
+  std::vector<Key> keys_;
+  double time_scale_ = 1.0;
+};
+
+}  // namespace egomi::capture
