@@ -12,6 +12,7 @@
 #include "egomi_msgs/SparksPubSubTypes.h"
 #include "egomi_msgs/PromptPubSubTypes.h"
 #include "egomi_msgs/ResetPubSubTypes.h"
+#include "egomi_msgs/RecorderPubSubTypes.h"
 #include "egomi_msgs/VrPubSubTypes.h"
 
 namespace egomi::dds {
@@ -40,6 +41,7 @@ EGOMI_DDS_MESSAGE(Health)
 EGOMI_DDS_MESSAGE(EStop)
 EGOMI_DDS_MESSAGE(Prompt)
 EGOMI_DDS_MESSAGE(DriverReset)
+EGOMI_DDS_MESSAGE(RecorderCommand)
 
 #undef EGOMI_DDS_MESSAGE
 

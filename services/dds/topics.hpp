@@ -20,6 +20,7 @@ inline constexpr std::string_view kHealth = "health";                         //
 inline constexpr std::string_view kEStop = "system/estop";                    // EStop
 inline constexpr std::string_view kPrompt = "policy/prompt";                  // Prompt
 inline constexpr std::string_view kReset = "system/reset";                    // DriverReset
+inline constexpr std::string_view kRecorderControl = "recorder/control";      // RecorderCommand
 
 // Joint groups: joints/{group}/state (JointState), joints/{group}/command (JointCommand).
 inline constexpr std::string_view kJointGroups[] = {"torso", "arm_left", "arm_right", "neck"};

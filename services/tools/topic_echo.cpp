@@ -67,6 +67,11 @@ std::string describe(const msg::Health& m) {
 
 std::string describe(const msg::Prompt& m) { return "\"" + m.text().to_string() + "\""; }
 
+std::string describe(const msg::RecorderCommand& m) {
+  return fmt::format("{} by {}{}", m.command().to_string(), m.source().to_string(),
+                     m.prompt().size() > 0 ? ": \"" + m.prompt().to_string() + "\"" : "");
+}
+
 std::string describe(const msg::DriverReset& m) {
   return fmt::format("reset {} by {}: {}", m.target().to_string(), m.source().to_string(),
                      m.reason().to_string());
@@ -105,7 +110,8 @@ std::vector<TopicEntry> topic_graph() {
       {std::string(topics::kHealth), "Health", QosProfile::kSensor},
       {std::string(topics::kEStop), "EStop", QosProfile::kLatched},
       {std::string(topics::kPrompt), "Prompt", QosProfile::kLatched},
-      {std::string(topics::kReset), "DriverReset", QosProfile::kCommand}};
+      {std::string(topics::kReset), "DriverReset", QosProfile::kCommand},
+      {std::string(topics::kRecorderControl), "RecorderCommand", QosProfile::kCommand}};
   for (auto group : topics::kJointGroups) {
     g.push_back({topics::joint_state(group), "JointState", QosProfile::kSensor});
     g.push_back({topics::joint_command(group), "JointCommand", QosProfile::kCommand});
@@ -175,6 +181,7 @@ class TopicTool final : public egomi::dds::Service {
     else if (e.type == "EStop") add_reader<msg::EStop>(node, e, shutdown);
     else if (e.type == "Prompt") add_reader<msg::Prompt>(node, e, shutdown);
     else if (e.type == "DriverReset") add_reader<msg::DriverReset>(node, e, shutdown);
+    else if (e.type == "RecorderCommand") add_reader<msg::RecorderCommand>(node, e, shutdown);
     else if (e.type == "JointState") add_reader<msg::JointState>(node, e, shutdown);
     else if (e.type == "JointCommand") add_reader<msg::JointCommand>(node, e, shutdown);
     else if (e.type == "GripperCommand") add_reader<msg::GripperCommand>(node, e, shutdown);

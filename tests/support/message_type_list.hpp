@@ -12,6 +12,6 @@ using AllMessageTypes =
     ::testing::Types<msg::EeState, msg::EeTarget, msg::JointState, msg::JointCommand,
                      msg::GripperCommand, msg::GripperState, msg::VrFrame, msg::ImageVga,
                      msg::ImageHd, msg::KeyframeSet, msg::Health, msg::EStop,
-                     msg::Prompt, msg::DriverReset>;
+                     msg::Prompt, msg::DriverReset, msg::RecorderCommand>;
 
 }  // namespace egomi::testing

@@ -276,4 +276,16 @@ msg::DriverReset make_sample(uint32_t seed) {
   return m;
 }
 
+template <>
+msg::RecorderCommand make_sample(uint32_t seed) {
+  Filler f(seed);
+  msg::RecorderCommand m;
+  m.stamp_ns(f.stamp());
+  m.seq(static_cast<uint32_t>(f.u64()));
+  m.command(f.text(16));
+  m.prompt(f.text(1024));
+  m.source(f.text(48));
+  return m;
+}
+
 }  // namespace egomi::testing

@@ -17,6 +17,7 @@
 #include "egomi_msgs/Joints.h"
 #include "egomi_msgs/Prompt.h"
 #include "egomi_msgs/Reset.h"
+#include "egomi_msgs/Recorder.h"
 #include "egomi_msgs/Sparks.h"
 #include "egomi_msgs/Vr.h"
 
@@ -44,6 +45,7 @@ void for_each_message_type(Fn&& fn) {
   fn.template operator()<egomi::msg::EStop>("EStop");
   fn.template operator()<egomi::msg::Prompt>("Prompt");
   fn.template operator()<egomi::msg::DriverReset>("DriverReset");
+  fn.template operator()<egomi::msg::RecorderCommand>("RecorderCommand");
 }
 
 }  // namespace egomi::testing
