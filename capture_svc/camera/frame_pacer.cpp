@@ -1,0 +1,42 @@
+// FramePacer: see frame_pacer.hpp.
+#include "capture_svc/camera/frame_pacer.hpp"
+
+#include <time.h>
+
+#include <cerrno>
+#include <cmath>
+
+#include "services/core/clock.hpp"
+
+namespace egomi::camera {
+
+FramePacer::FramePacer(double fps)
+    : fps_(fps), period_ns_(static_cast<int64_t>(std::llround(1e9 / fps))) {}
+
+int64_t FramePacer::wait() {
+  const int64_t now_ns = monotonic_ns();
+  if (!started_) {
+    started_ = true;
+    start_ns_ = now_ns;
+    index_ = 0;
+    return now_ns;
+  }
+  ++index_;
+  int64_t due_ns = start_ns_ + index_ * period_ns_;
+  if (now_ns > due_ns + period_ns_) {
+    skipped_ += static_cast<uint64_t>((now_ns - due_ns) / period_ns_);
+    start_ns_ = now_ns;
+    index_ = 0;
+    return now_ns;
+  }
+  if (due_ns > now_ns) {
+    timespec ts{};
+    ts.tv_sec = static_cast<time_t>(due_ns / 1'000'000'000);
+    ts.tv_nsec = static_cast<long>(due_ns % 1'000'000'000);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    }
+  }
+  return due_ns;
+}
+
+}  // namespace egomi::camera
