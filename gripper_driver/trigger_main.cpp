@@ -1,7 +1,8 @@
 // egomi_gripper_trigger: the drive-by-wire stand-in until capture_svc publishes from the VR
 // triggers. Publishes GripperCommand on gripper/{side}/command at rate_hz, closure from a
 // trigger value (0 released .. 1 pulled) through a dead band: closure = (t - d) / (1 - d),
-// clamped. The trigger follows a waveform (sine or square of period_s) for tests and demos.
+// clamped (math::closure_from_trigger, the mapping capture_svc uses). The trigger follows
+// a waveform (sine or square of period_s) for tests and demos.
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include "services/core/clock.hpp"
 #include "services/dds/service_main.hpp"
 #include "services/dds/topics.hpp"
+#include "services/math/trigger_mapping.hpp"
 
 namespace {
 
@@ -52,7 +54,7 @@ class GripperTriggerService final : public egomi::dds::Service {
       egomi::msg::GripperCommand c;
       c.stamp_ns(egomi::realtime_ns());
       c.seq(seq++);
-      c.closure(static_cast<float>(std::clamp((trigger - dead_band_) / (1.0 - dead_band_), 0.0, 1.0)));
+      c.closure(static_cast<float>(egomi::math::closure_from_trigger(trigger, dead_band_)));
       c.speed(speed_);
       c.force(force_);
       if (!writer->write(c)) node.health().errors().count("write_failed");
@@ -70,7 +72,7 @@ class GripperTriggerService final : public egomi::dds::Service {
   double rate_hz_ = 60.0;
   double period_s_ = 2.0;
   std::string waveform_ = "sine";
-  double dead_band_ = 0.05;
+  double dead_band_ = egomi::math::kDefaultTriggerDeadBand;
   float speed_ = 1.0F;
   float force_ = 0.5F;
 };
