@@ -36,7 +36,6 @@ Eigen::Isometry3d blend(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, 
 
 const char* const kColours[] = {"red", "green", "blue", "yellow"};
 
-constexpr double kHeadHeight_m = 1.55;
 constexpr double kHandHeight_m = 1.0;
 constexpr double kHover_m = 0.15;       // above an object before the grasp
 constexpr double kGraspHeight_m = 0.06;  // grip centre above the can's base
@@ -50,20 +49,30 @@ const char* task_name(SynthTask task) {
 OperatorScript::OperatorScript(SynthTask task, uint32_t seed) : task_(task), seed_(seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> jitter(-0.03, 0.03);
-  std::uniform_real_distribution<double> scale(0.9, 1.1);
-  time_scale_ = scale(rng);
   for (int i = 0; i < 3; ++i) {
-    scene_.cans_W.push_back(Eigen::Vector3d(0.6 + jitter(rng), -0.15 + 0.15 * i + jitter(rng), scene_.table_height_m));
+    scene_.cans_W.push_back(Eigen::Vector3d(0.5 + jitter(rng), -0.15 + 0.15 * i + jitter(rng), scene_.table_height_m));
     scene_.can_colours.emplace_back(kColours[i]);
   }
   scene_.side_can_colour = kColours[std::uniform_int_distribution<int>(0, 2)(rng)];
   scene_.side_can_W += Eigen::Vector3d(jitter(rng), jitter(rng), 0.0);
+  build(rng);
+}
+
+OperatorScript::OperatorScript(SynthTask task, uint32_t seed, SceneLayout scene)
+    : task_(task), seed_(seed), scene_(std::move(scene)) {
+  std::mt19937 rng(seed);
+  build(rng);
+}
+
+void OperatorScript::build(std::mt19937& rng) {
+  time_scale_ = std::uniform_real_distribution<double>(0.9, 1.1)(rng);
+  const Eigen::Vector3d head = scene_.head_W;
   OperatorSample rest;
-  rest.X_WH = looking({0.0, 0.0, kHeadHeight_m}, 0.0, 0.5);
+  rest.X_WH = looking(head, 0.0, 0.5);
   rest.X_WL = looking({0.25, 0.25, kHandHeight_m}, 0.0, 0.6);
   rest.X_WR = looking({0.25, -0.25, kHandHeight_m}, 0.0, 0.6);
   keys_.push_back({0.0, rest});
-  if (task == SynthTask::kTabletopTransfer) {
+  if (task_ == SynthTask::kTabletopTransfer) {
     build_transfer();
   } else {
     build_memory();
@@ -79,10 +88,10 @@ void OperatorScript::build_transfer() {
   const Eigen::Vector3d can = scene_.cans_W[0];
   OperatorSample s = last();
   for (double yaw : {0.35, -0.35, 0.0}) {  // scan the table
-    s.X_WH = looking({0.0, 0.0, kHeadHeight_m}, yaw, 0.6);
+    s.X_WH = looking(scene_.head_W, yaw, 0.6);
     add(0.8, s);
   }
-  s.X_WH = looking({0.05, 0.0, kHeadHeight_m}, std::atan2(can.y(), can.x()), 0.7);
+  s.X_WH = looking(scene_.head_W, std::atan2(can.y() - scene_.head_W.y(), can.x() - scene_.head_W.x()), 0.7);
   s.X_WR = looking(can + Eigen::Vector3d(0, 0, kHover_m + kGraspHeight_m), 0.0, 0.3);
   add(1.2, s);
   s.X_WR = looking(can + Eigen::Vector3d(0, 0, kGraspHeight_m), 0.0, 0.3);
@@ -91,7 +100,7 @@ void OperatorScript::build_transfer() {
   add(0.4, s);
   const Eigen::Vector3d handover{0.45, 0.0, kHandHeight_m + 0.05};
   s.X_WR = looking(handover + Eigen::Vector3d(0, -0.04, 0), 0.3, 0.0);
-  s.X_WH = looking({0.05, 0.0, kHeadHeight_m}, 0.0, 0.6);
+  s.X_WH = looking(scene_.head_W, 0.0, 0.6);
   add(1.2, s);
   s.X_WL = looking(handover + Eigen::Vector3d(0, 0.04, 0), -0.3, 0.0);
   add(1.0, s);
@@ -101,12 +110,12 @@ void OperatorScript::build_transfer() {
   add(0.4, s);
   s.X_WR = looking({0.25, -0.25, kHandHeight_m}, 0.0, 0.6);
   s.X_WL = looking(scene_.bin_left_W + Eigen::Vector3d(0, 0, 0.25), 0.0, 0.5);
-  s.X_WH = looking({0.05, 0.05, kHeadHeight_m}, std::atan2(scene_.bin_left_W.y(), scene_.bin_left_W.x()), 0.7);
+  s.X_WH = looking(scene_.head_W, std::atan2(scene_.bin_left_W.y(), scene_.bin_left_W.x() - scene_.head_W.x()), 0.7);
   add(1.4, s);
   s.trigger_left = 0.0;
   add(0.5, s);
   s.X_WL = looking({0.25, 0.25, kHandHeight_m}, 0.0, 0.6);
-  s.X_WH = looking({0.0, 0.0, kHeadHeight_m}, 0.0, 0.5);
+  s.X_WH = looking(scene_.head_W, 0.0, 0.5);
   add(1.0, s);
 }
 
@@ -115,13 +124,13 @@ void OperatorScript::build_memory() {
   const auto it = std::find(scene_.can_colours.begin(), scene_.can_colours.end(), scene_.side_can_colour);
   const Eigen::Vector3d can = scene_.cans_W[static_cast<std::size_t>(it - scene_.can_colours.begin())];
   OperatorSample s = last();
-  const Eigen::Vector3d d = scene_.side_can_W - Eigen::Vector3d(0, 0, kHeadHeight_m);
-  s.X_WH = looking({0.0, 0.02, kHeadHeight_m}, std::atan2(d.y(), d.x()), 0.6);  // look left
+  const Eigen::Vector3d d = scene_.side_can_W - scene_.head_W;
+  s.X_WH = looking(scene_.head_W, std::atan2(d.y(), d.x()), 0.6);  // look left
   add(1.2, s);
   add(1.0, s);  // hold: remember the colour
-  s.X_WH = looking({0.05, 0.0, kHeadHeight_m}, 0.0, 0.65);  // back to the table
+  s.X_WH = looking(scene_.head_W, 0.0, 0.65);  // back to the table
   add(1.2, s);
-  s.X_WH = looking({0.05, 0.0, kHeadHeight_m}, std::atan2(can.y(), can.x()), 0.7);
+  s.X_WH = looking(scene_.head_W, std::atan2(can.y() - scene_.head_W.y(), can.x() - scene_.head_W.x()), 0.7);
   s.X_WR = looking(can + Eigen::Vector3d(0, 0, kHover_m + kGraspHeight_m), 0.0, 0.3);
   add(1.3, s);
   s.X_WR = looking(can + Eigen::Vector3d(0, 0, kGraspHeight_m), 0.0, 0.3);
@@ -129,12 +138,12 @@ void OperatorScript::build_memory() {
   s.trigger_right = 1.0;
   add(0.4, s);
   s.X_WR = looking(scene_.bin_right_W + Eigen::Vector3d(0, 0, 0.25), 0.0, 0.5);
-  s.X_WH = looking({0.05, -0.05, kHeadHeight_m}, std::atan2(scene_.bin_right_W.y(), scene_.bin_right_W.x()), 0.7);
+  s.X_WH = looking(scene_.head_W, std::atan2(scene_.bin_right_W.y(), scene_.bin_right_W.x() - scene_.head_W.x()), 0.7);
   add(1.4, s);
   s.trigger_right = 0.0;
   add(0.5, s);
   s.X_WR = looking({0.25, -0.25, kHandHeight_m}, 0.0, 0.6);
-  s.X_WH = looking({0.0, 0.0, kHeadHeight_m}, 0.0, 0.5);
+  s.X_WH = looking(scene_.head_W, 0.0, 0.5);
   add(1.0, s);
 }
 

@@ -16,6 +16,7 @@
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -24,16 +25,18 @@ namespace egomi::capture {
 enum class SynthTask { kTabletopTransfer, kMemory };
 const char* task_name(SynthTask task);  // "tabletop_transfer", "memory"
 
-// Where things are, world frame, metres. The simulated cameras render the same layout.
+// Where things are, world frame, metres; the defaults are capture_svc/camera's TabletopScene
+// (synth builds the layout from that scene's boxes).
 struct SceneLayout {
+  Eigen::Vector3d head_W{0.1, 0.0, 1.45};     // the operator's head at rest
   double table_height_m = 0.75;
   Eigen::Vector3d table_center_W{0.65, 0.0, 0.75};
-  Eigen::Vector3d side_table_center_W{0.1, 0.85, 0.70};
-  Eigen::Vector3d bin_left_W{0.55, 0.35, 0.75};
-  Eigen::Vector3d bin_right_W{0.55, -0.35, 0.75};
+  Eigen::Vector3d side_table_center_W{0.0, 1.0, 0.70};
+  Eigen::Vector3d bin_left_W{0.75, 0.3, 0.75};
+  Eigen::Vector3d bin_right_W{0.75, -0.3, 0.75};
   std::vector<Eigen::Vector3d> cans_W;        // on the table, base of each can
   std::vector<std::string> can_colours;       // one per can ("red", "green", ...)
-  Eigen::Vector3d side_can_W{0.1, 0.85, 0.70};
+  Eigen::Vector3d side_can_W{0.0, 1.0, 0.70};
   std::string side_can_colour = "red";
 };
 
@@ -49,7 +52,11 @@ struct OperatorSample {
 
 class OperatorScript {
  public:
+  // A scene of its own (three cans, jittered by the seed).
   OperatorScript(SynthTask task, uint32_t seed);
+  // The given scene (the simulated cameras' layout); it needs at least one can, and for the
+  // memory task a table can whose colour is the side can's.
+  OperatorScript(SynthTask task, uint32_t seed, SceneLayout scene);
 
   SynthTask task() const { return task_; }
   uint32_t seed() const { return seed_; }
@@ -66,6 +73,7 @@ class OperatorScript {
   };
   void add(double dt_s, const OperatorSample& pose);
   OperatorSample last() const { return keys_.back().pose; }
+  void build(std::mt19937& rng);
   void build_transfer();
   void build_memory();
 
