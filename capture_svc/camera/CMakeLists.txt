@@ -23,6 +23,7 @@ add_library(egomi_capture_camera STATIC
   scene_renderer.cpp
   simulated_camera.cpp
   file_camera.cpp
+  pixel_convert.cpp
   camera_grabber.cpp
   camera_config.cpp
   camera_factory.cpp)

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "capture_svc/camera/pixel_convert.hpp"
+
 namespace egomi::camera {
 
 FileCamera::FileCamera(FileCameraOptions options) : options_(std::move(options)) {}
@@ -76,11 +78,7 @@ GrabStatus FileCamera::retrieve(cv::Mat& image) {
   if (raw_bgr_.cols != width_px_ || raw_bgr_.rows != height_px_) return GrabStatus::kRetry;
   if (raw_bgr_.type() == CV_8UC1) cv::cvtColor(raw_bgr_, raw_bgr_, cv::COLOR_GRAY2BGR);
   if (raw_bgr_.type() != CV_8UC3) return GrabStatus::kRetry;
-  switch (options_.format) {
-    case PixelFormat::kRgb8: cv::cvtColor(raw_bgr_, image, cv::COLOR_BGR2RGB); break;
-    case PixelFormat::kBgr8: raw_bgr_.copyTo(image); break;
-    case PixelFormat::kMono8: cv::cvtColor(raw_bgr_, image, cv::COLOR_BGR2GRAY); break;
-  }
+  convert_from_bgr(raw_bgr_, options_.format, image);
   return GrabStatus::kFrame;
 }
 

@@ -11,6 +11,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "capture_svc/camera/pixel_convert.hpp"
+
 namespace egomi::camera {
 
 namespace {
@@ -103,11 +105,7 @@ GrabStatus V4l2Camera::retrieve(cv::Mat& image) {
   if (raw_bgr_.cols != options_.width_px || raw_bgr_.rows != options_.height_px || raw_bgr_.type() != CV_8UC3) {
     return GrabStatus::kRetry;
   }
-  switch (options_.format) {
-    case PixelFormat::kRgb8: cv::cvtColor(raw_bgr_, image, cv::COLOR_BGR2RGB); break;
-    case PixelFormat::kBgr8: raw_bgr_.copyTo(image); break;
-    case PixelFormat::kMono8: cv::cvtColor(raw_bgr_, image, cv::COLOR_BGR2GRAY); break;
-  }
+  convert_from_bgr(raw_bgr_, options_.format, image);
   return GrabStatus::kFrame;
 }
 
