@@ -23,3 +23,16 @@ foreach(dir ${component_dirs})
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# Every shipped configuration passes its executable's strict check (--check-config).
+foreach(pair "egomi_camera_svc:capture_svc" "egomi_vr_svc:capture_svc" "egomi_recorder_svc:capture_svc"
+             "egomi_neck_driver:neck_driver" "egomi_arm_driver:arm_driver")
+  string(REPLACE ":" ";" parts ${pair})
+  list(GET parts 0 exe)
+  list(GET parts 1 file)
+  if(TARGET ${exe})
+    add_test(NAME shipped_config.${exe}
+      COMMAND $<TARGET_FILE:${exe}> --config ${PROJECT_SOURCE_DIR}/deploy/config/${file}.yaml --check-config)
+    set_tests_properties(shipped_config.${exe} PROPERTIES LABELS integration TIMEOUT 30)
+  endif()
+endforeach()
