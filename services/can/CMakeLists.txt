@@ -4,7 +4,7 @@ find_package(msgpack REQUIRED CONFIG)   # libmsgpack-cxx-dev (header-only): msgp
 
 add_library(egomi_can STATIC
   can_frame.cpp can_error.cpp can_filter.cpp udp_wire.cpp udp_bus.cpp socketcan_bus.cpp
-  bus_url.cpp poll_wait.cpp)
+  bus_url.cpp poll_wait.cpp can_bus.cpp)
 target_include_directories(egomi_can PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(egomi_can PRIVATE MSGPACK_NO_BOOST)
 target_link_libraries(egomi_can PUBLIC egomi_core PRIVATE msgpackc-cxx)

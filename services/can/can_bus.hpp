@@ -10,6 +10,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -70,6 +71,13 @@ class CanBus {
 
  protected:
   CanBus() = default;
+  // Records a failed system call in last_error(): "<name>: <what>: <errno text>".
+  void fail(const char* what, int err);
+  // After a non-blocking read of fd failed with read_errno: nullopt when the caller should
+  // read again (EINTR, or input arrived), otherwise what receive() returns (kTimeout, or
+  // kError recorded in last_error() and counted in receive_errors).
+  std::optional<RecvStatus> wait_after_empty_read(int fd, int read_errno, int64_t deadline_ns);
+
   std::string last_error_;
   BusCounters counters_;
 };

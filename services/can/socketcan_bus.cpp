@@ -13,7 +13,6 @@
 #include <vector>
 
 #include "services/can/bus_url.hpp"
-#include "services/can/poll_wait.hpp"
 #include "services/core/clock.hpp"
 
 namespace egomi::can {
@@ -82,10 +81,6 @@ SocketCanBus::SocketCanBus(const std::string& interface, bool fd, std::string na
 
 SocketCanBus::SocketCanBus(UniqueFd socket, bool fd, std::string name)
     : fd_(std::move(socket)), fd_frames_(fd), name_(std::move(name)) {}
-
-void SocketCanBus::fail(const char* what, int err) {
-  last_error_ = name_ + ": " + what + ": " + std::strerror(err);
-}
 
 bool SocketCanBus::send(const CanFrame& frame) {
   const char* problem = nullptr;
@@ -200,28 +195,7 @@ RecvStatus SocketCanBus::receive(CanFrame* frame, int64_t deadline_ns) {
       counters_.frames_received.fetch_add(1, std::memory_order_relaxed);
       return RecvStatus::kFrame;
     }
-    if (errno == EINTR) {
-      continue;
-    }
-    if (errno != EAGAIN && errno != EWOULDBLOCK) {
-      fail("recvmsg", errno);
-      counters_.receive_errors.fetch_add(1, std::memory_order_relaxed);
-      return RecvStatus::kError;
-    }
-    switch (wait_readable(fd_.get(), deadline_ns)) {
-      case WaitResult::kReadable:
-        continue;
-      case WaitResult::kTimeout:
-        return RecvStatus::kTimeout;
-      case WaitResult::kFailed:
-        fail("ppoll", errno);
-        counters_.receive_errors.fetch_add(1, std::memory_order_relaxed);
-        return RecvStatus::kError;
-      case WaitResult::kHangup:
-        last_error_ = name_ + ": socket reports an error or hang-up (interface down?)";
-        counters_.receive_errors.fetch_add(1, std::memory_order_relaxed);
-        return RecvStatus::kError;
-    }
+    if (const auto status = wait_after_empty_read(fd_.get(), errno, deadline_ns)) return *status;
   }
 }
 

@@ -57,7 +57,6 @@ class SocketCanBus final : public CanBus {
   bool fd_enabled() const { return fd_frames_; }
 
  private:
-  void fail(const char* what, int err);
 
   UniqueFd fd_;
   bool fd_frames_ = false;

@@ -11,7 +11,6 @@
 
 #include "services/can/bus_url.hpp"
 #include "services/can/can_filter.hpp"
-#include "services/can/poll_wait.hpp"
 #include "services/core/clock.hpp"
 
 namespace egomi::can {
@@ -106,10 +105,6 @@ UdpBus::UdpBus(const UdpBusOptions& options, std::string name)
   if (::getsockname(tx, reinterpret_cast<sockaddr*>(&tx_addr_), &len) != 0) {
     throw_open(name_, "getsockname of the send socket", errno);
   }
-}
-
-void UdpBus::fail(const char* what, int err) {
-  last_error_ = name_ + ": " + what + ": " + std::strerror(err);
 }
 
 bool UdpBus::send(const CanFrame& frame) {
@@ -237,28 +232,7 @@ RecvStatus UdpBus::receive(CanFrame* frame, int64_t deadline_ns) {
       }
       continue;
     }
-    if (errno == EINTR) {
-      continue;
-    }
-    if (errno != EAGAIN && errno != EWOULDBLOCK) {
-      fail("recvmsg", errno);
-      counters_.receive_errors.fetch_add(1, std::memory_order_relaxed);
-      return RecvStatus::kError;
-    }
-    switch (wait_readable(rx_fd_.get(), deadline_ns)) {
-      case WaitResult::kReadable:
-        continue;
-      case WaitResult::kTimeout:
-        return RecvStatus::kTimeout;
-      case WaitResult::kFailed:
-        fail("ppoll", errno);
-        counters_.receive_errors.fetch_add(1, std::memory_order_relaxed);
-        return RecvStatus::kError;
-      case WaitResult::kHangup:
-        last_error_ = name_ + ": socket reports an error or hang-up";
-        counters_.receive_errors.fetch_add(1, std::memory_order_relaxed);
-        return RecvStatus::kError;
-    }
+    if (const auto status = wait_after_empty_read(rx_fd_.get(), errno, deadline_ns)) return *status;
   }
 }
 

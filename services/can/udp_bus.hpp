@@ -78,7 +78,6 @@ class UdpBus final : public CanBus {
   // Handles one received datagram: true when *frame holds a frame to deliver.
   bool accept(const uint8_t* bytes, std::size_t len, const sockaddr_in& from, int64_t rx_stamp_ns,
               CanFrame* frame);
-  void fail(const char* what, int err);
 
   UdpBusOptions options_;
   std::string name_;
