@@ -83,6 +83,17 @@ void OperatorScript::add(double dt_s, const OperatorSample& pose) {
   keys_.push_back({keys_.back().t_s + dt_s * time_scale_, pose});
 }
 
+// Looks at the can and brings the right hand above it (approach_s), down to it, and closes.
+void OperatorScript::grasp_with_right(OperatorSample& s, const Eigen::Vector3d& can, double approach_s) {
+  s.X_WH = looking(scene_.head_W, std::atan2(can.y() - scene_.head_W.y(), can.x() - scene_.head_W.x()), 0.7);
+  s.X_WR = looking(can + Eigen::Vector3d(0, 0, kHover_m + kGraspHeight_m), 0.0, 0.3);
+  add(approach_s, s);
+  s.X_WR = looking(can + Eigen::Vector3d(0, 0, kGraspHeight_m), 0.0, 0.3);
+  add(0.6, s);
+  s.trigger_right = 1.0;
+  add(0.4, s);
+}
+
 void OperatorScript::build_transfer() {
   prompt_ = "pick up the can and put it in the left bin";
   const Eigen::Vector3d can = scene_.cans_W[0];
@@ -91,13 +102,7 @@ void OperatorScript::build_transfer() {
     s.X_WH = looking(scene_.head_W, yaw, 0.6);
     add(0.8, s);
   }
-  s.X_WH = looking(scene_.head_W, std::atan2(can.y() - scene_.head_W.y(), can.x() - scene_.head_W.x()), 0.7);
-  s.X_WR = looking(can + Eigen::Vector3d(0, 0, kHover_m + kGraspHeight_m), 0.0, 0.3);
-  add(1.2, s);
-  s.X_WR = looking(can + Eigen::Vector3d(0, 0, kGraspHeight_m), 0.0, 0.3);
-  add(0.6, s);
-  s.trigger_right = 1.0;
-  add(0.4, s);
+  grasp_with_right(s, can, 1.2);
   const Eigen::Vector3d handover{0.45, 0.0, kHandHeight_m + 0.05};
   s.X_WR = looking(handover + Eigen::Vector3d(0, -0.04, 0), 0.3, 0.0);
   s.X_WH = looking(scene_.head_W, 0.0, 0.6);
@@ -130,13 +135,7 @@ void OperatorScript::build_memory() {
   add(1.0, s);  // hold: remember the colour
   s.X_WH = looking(scene_.head_W, 0.0, 0.65);  // back to the table
   add(1.2, s);
-  s.X_WH = looking(scene_.head_W, std::atan2(can.y() - scene_.head_W.y(), can.x() - scene_.head_W.x()), 0.7);
-  s.X_WR = looking(can + Eigen::Vector3d(0, 0, kHover_m + kGraspHeight_m), 0.0, 0.3);
-  add(1.3, s);
-  s.X_WR = looking(can + Eigen::Vector3d(0, 0, kGraspHeight_m), 0.0, 0.3);
-  add(0.6, s);
-  s.trigger_right = 1.0;
-  add(0.4, s);
+  grasp_with_right(s, can, 1.3);
   s.X_WR = looking(scene_.bin_right_W + Eigen::Vector3d(0, 0, 0.25), 0.0, 0.5);
   s.X_WH = looking(scene_.head_W, std::atan2(scene_.bin_right_W.y(), scene_.bin_right_W.x() - scene_.head_W.x()), 0.7);
   add(1.4, s);

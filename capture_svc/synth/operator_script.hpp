@@ -74,6 +74,7 @@ class OperatorScript {
   void add(double dt_s, const OperatorSample& pose);
   OperatorSample last() const { return keys_.back().pose; }
   void build(std::mt19937& rng);
+  void grasp_with_right(OperatorSample& s, const Eigen::Vector3d& can, double approach_s);
   void build_transfer();
   void build_memory();
 

@@ -65,8 +65,7 @@ msg::JointState to_msg(const ChainSnapshot& s, uint32_t seq) {
 
 JointTargets to_targets(const msg::JointCommand& c) {
   JointTargets t;
-  t.count = std::min<std::size_t>(c.count(), kMaxMotorsPerChain);
-  if (c.count() > kMaxMotorsPerChain) t.count = kMaxMotorsPerChain + 1;  // rejected as a wrong count
+  t.count = c.count();  // a count other than the chain's is rejected by set_targets()
   const std::size_t n = std::min(t.count, kMaxMotorsPerChain);
   for (std::size_t i = 0; i < n; ++i) {
     t.position_rad[i] = c.position_rad()[i];
