@@ -89,6 +89,9 @@ TEST_F(DmSimBusRunnerTest, FaultInjectionApi) {
   EXPECT_EQ(s1->counters.frames, 3u);  // enable and two MIT frames
   EXPECT_EQ(sim_->status(2)->replies_dropped, 1u);
   EXPECT_EQ(sim_->bank_counters().garbage_frames, 3u);
+  // The runner counts a frame after its send returns, so the last garbage frame can reach the
+  // test before it is counted.
+  EXPECT_TRUE(wait_until([&] { return sim_->counters().frames_sent == 5u + 3u; }, 2.0));
   const RunnerCounters c = sim_->counters();
   EXPECT_EQ(c.frames_received, 7u);
   EXPECT_EQ(c.frames_sent, 5u + 3u);  // 7 commands, 2 replies dropped, 3 garbage frames
