@@ -3,6 +3,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <chrono>
+#include <thread>
+
 #include "capture_svc/recorder/episode_files.hpp"
 #include "capture_svc/recorder/recorder_error.hpp"
 #include "services/core/clock.hpp"
@@ -111,6 +114,17 @@ RecorderStatus EpisodeRecorder::status_of(const Episode& e) const {
   s.episodes_completed = completed_.load();
   s.episodes_failed = failed_.load();
   return s;
+}
+
+bool EpisodeRecorder::wait_for_queue_room(std::string_view camera, double timeout_s) const {
+  const int64_t give_up_ns = monotonic_ns() + s_to_ns(timeout_s);
+  do {
+    for (const auto& [name, c] : status().cameras) {
+      if (name == camera && c.received - c.encoded - c.dropped - c.rejected + 1 < options_.queue_frames) return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  } while (monotonic_ns() < give_up_ns);
+  return false;
 }
 
 RecorderStatus EpisodeRecorder::status() const {

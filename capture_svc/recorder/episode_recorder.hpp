@@ -86,6 +86,9 @@ class EpisodeRecorder {
 
   RecorderStatus status() const;
   bool recording() const;
+  // For producers that must not lose frames (the scripted operator, tests): waits until the
+  // camera's encoder queue has room for one more frame; false after timeout_s.
+  bool wait_for_queue_room(std::string_view camera, double timeout_s) const;
   const RecorderOptions& options() const { return options_; }
 
  private:

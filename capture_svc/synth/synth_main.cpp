@@ -98,17 +98,6 @@ Eigen::Isometry3d optical(const Eigen::Isometry3d& X_WB) {
 // The recorder never makes a live producer wait (a full queue drops the frame); the scripted
 // operator has no live deadline, so it waits for room instead and its episodes lose no frame
 // (and stay identical per seed) however fast the machine is.
-void wait_for_room(const rec::EpisodeRecorder& recorder, std::string_view camera, std::size_t queue_frames) {
-  const int64_t give_up_ns = egomi::monotonic_ns() + egomi::s_to_ns(5.0);
-  while (egomi::monotonic_ns() < give_up_ns) {
-    for (const auto& [name, c] : recorder.status().cameras) {
-      if (name != camera) continue;
-      if (c.received - c.encoded - c.dropped - c.rejected + 1 < queue_frames) return;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-}
-
 struct Options {
   std::string task = "tabletop_transfer";
   uint32_t seed = 1;
@@ -188,7 +177,7 @@ int record_episode(const Options& o, uint32_t seed, rec::EpisodeRecorder& record
     for (const auto& [name, X_WB] : cameras) {
       if (faults.count("dropped_frames") && u(rng) < 0.05) continue;
       renderer.render(s.scene, optical(X_WB), rgb);
-      wait_for_room(recorder, name, recorder.options().queue_frames);
+      recorder.wait_for_queue_room(name, 5.0);
       rec::FrameView f;
       f.data = rgb.data;
       f.width_px = rgb.cols;
