@@ -19,27 +19,11 @@
 #include "capture_svc/recorder/file_writer.hpp"
 #include "capture_svc/recorder/video_encoder.hpp"
 
+#include "tests/support/temp_dir.hpp"
+
 namespace egomi::lerobot_video::test {
 
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "egomi_lrv_XXXXXX").string();
-    if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::string& path() const { return path_; }
-  std::string file(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
-};
+using egomi::testing::TempDir;
 
 inline constexpr int kBlockPx = 16;
 inline constexpr int kBits = 8;  // indices 0..255

@@ -17,26 +17,11 @@
 #include "capture_svc/recorder/samples.hpp"
 #include "capture_svc/recorder/sys_io.hpp"
 
+#include "tests/support/temp_dir.hpp"
+
 namespace egomi::recorder::test {
 
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "egomi_rec_XXXXXX").string();
-    if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
+using egomi::testing::TempDir;
 
 // Fails every write(2) (and fsync when fail_fsync) with err once budget_bytes are written.
 class FailingIo final : public SysIo {
