@@ -3,6 +3,7 @@
 #   egomi_camera_svc   --config deploy/config/capture_svc.yaml   (section camera_svc)
 #   egomi_vr_svc       --config deploy/config/capture_svc.yaml   (section capture_vr)
 #   egomi_recorder_svc --config deploy/config/capture_svc.yaml   (section recorder)
+#   egomi_convert RAW DATASET --config deploy/config/capture_svc.yaml   (section convert)
 # As shipped the cameras are simulated (they follow state/ee); on the rig set the head to
 # `source: zed` and the wrists to `source: v4l2` with their /dev/video* devices.
 common:
@@ -25,3 +26,19 @@ capture_vr:
 recorder:
   output_dir: episodes
   button: {enabled: true, hand: right, index: 4, debounce_s: 0.5}
+
+# ./egomi convert (docs/convert.md): the dataset grid, output codec and validation thresholds.
+convert:
+  fps: 30
+  rot6d_layout: columns
+  codec: av1              # libsvtav1 crf 30 g 2 (LeRobot's default); h264 for faster encoding
+  allow_remux: true       # with codec h264: copy the recorded stream when every camera frame is on the grid
+  validation:
+    max_frame_gap_periods: 1.5
+    max_fps_deviation: 0.02
+    max_pose_gap_s: 0.1
+    max_gripper_gap_s: 0.1
+    max_step_translation_m: 0.05
+    max_step_rotation_rad: 0.35
+    min_length_s: 2.0
+    max_length_s: 1000.0

@@ -3,6 +3,7 @@
 
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -102,9 +103,11 @@ Process::~Process() {
 bool Process::running() {
   if (status_ || pid_ <= 0) return false;
   int status = 0;
-  const pid_t r = waitpid(pid_, &status, WNOHANG);
+  struct rusage usage {};
+  const pid_t r = wait4(pid_, &status, WNOHANG, &usage);
   if (r == pid_) {
     status_ = decode_status(status);
+    max_rss_kib_ = usage.ru_maxrss;
     return false;
   }
   return true;
@@ -131,8 +134,10 @@ void Process::kill() {
   if (!running()) return;
   ::kill(pid_, SIGKILL);
   int status = 0;
-  waitpid(pid_, &status, 0);
+  struct rusage usage {};
+  wait4(pid_, &status, 0, &usage);
   status_ = decode_status(status);
+  max_rss_kib_ = usage.ru_maxrss;
 }
 
 std::string Process::stdout_text() const { return read_file(stdout_path_); }

@@ -31,6 +31,8 @@ class Process {
   // SIGKILL and reap.
   void kill();
 
+  // Peak resident memory of the exited child (KiB, from wait4's rusage); nullopt while it runs.
+  std::optional<long> max_rss_kib() const { return status_ ? std::optional<long>(max_rss_kib_) : std::nullopt; }
   std::string stdout_text() const;
   std::string stderr_text() const;
   // Polls the captured stdout until it contains `text` or timeout_s passes.
@@ -39,6 +41,7 @@ class Process {
  private:
   pid_t pid_ = -1;
   std::optional<int> status_;
+  long max_rss_kib_ = 0;
   std::string stdout_path_;
   std::string stderr_path_;
 };
