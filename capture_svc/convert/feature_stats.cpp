@@ -8,14 +8,17 @@
 namespace egomi::convert {
 using nlohmann::json;
 
-json vector_stats(std::span<const float> values, int dim) {
+namespace {
+
+template <typename T>
+json stats_of(std::span<const T> values, int dim) {
   const std::size_t d = static_cast<std::size_t>(dim);
   const std::size_t n = d == 0 ? 0 : values.size() / d;
   std::vector<double> mn(d, std::numeric_limits<double>::infinity()), mx(d, -std::numeric_limits<double>::infinity()),
       sum(d, 0.0), sum_sq(d, 0.0);
   for (std::size_t r = 0; r < n; ++r) {
     for (std::size_t k = 0; k < d; ++k) {
-      const double v = values[r * d + k];
+      const auto v = static_cast<double>(values[r * d + k]);
       mn[k] = std::min(mn[k], v);
       mx[k] = std::max(mx[k], v);
       sum[k] += v;
@@ -25,7 +28,7 @@ json vector_stats(std::span<const float> values, int dim) {
   for (std::size_t k = 0; k < d; ++k) mean[k] = n ? sum[k] / static_cast<double>(n) : 0.0;
   for (std::size_t r = 0; r < n; ++r) {
     for (std::size_t k = 0; k < d; ++k) {
-      const double e = values[r * d + k] - mean[k];
+      const double e = static_cast<double>(values[r * d + k]) - mean[k];
       sum_sq[k] += e * e;
     }
   }
@@ -33,6 +36,11 @@ json vector_stats(std::span<const float> values, int dim) {
   if (n == 0) std::fill(mn.begin(), mn.end(), 0.0), std::fill(mx.begin(), mx.end(), 0.0);
   return {{"min", mn}, {"max", mx}, {"mean", mean}, {"std", stdev}, {"count", {static_cast<int64_t>(n)}}};
 }
+
+}  // namespace
+
+json vector_stats(std::span<const float> values, int dim) { return stats_of(values, dim); }
+json vector_stats(std::span<const int64_t> values, int dim) { return stats_of(values, dim); }
 
 json scalar_stats(std::span<const double> values) {
   double mn = 0.0, mx = 0.0, sum = 0.0, sq = 0.0;

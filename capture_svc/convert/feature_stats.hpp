@@ -19,6 +19,7 @@ namespace egomi::convert {
 
 // rows of `dim` floats each, row after row.
 nlohmann::json vector_stats(std::span<const float> values, int dim);
+nlohmann::json vector_stats(std::span<const int64_t> values, int dim);
 nlohmann::json scalar_stats(std::span<const double> values);
 
 nlohmann::json image_stats(const lerobot_video::ImageStats& s);

@@ -26,7 +26,7 @@ endforeach()
 
 # Every shipped configuration passes its executable's strict check (--check-config).
 foreach(pair "egomi_camera_svc:capture_svc" "egomi_vr_svc:capture_svc" "egomi_recorder_svc:capture_svc"
-             "egomi_neck_driver:neck_driver" "egomi_arm_driver:arm_driver")
+             "egomi_neck_driver:neck_driver" "egomi_arm_driver:arm_driver" "egomi_sparks_svc:sparks_svc")
   string(REPLACE ":" ";" parts ${pair})
   list(GET parts 0 exe)
   list(GET parts 1 file)
