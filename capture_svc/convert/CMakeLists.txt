@@ -2,6 +2,10 @@
 # dataset (docs/convert.md). egomi_convert_lib is the library (reading, validation,
 # transforms, staging, publish, merge, report); egomi_convert and egomi_dataset the command
 # lines.
+if(NOT "sparks_svc" IN_LIST EGOMI_COMPONENTS)
+  message(STATUS "capture_svc/convert needs sparks_svc (the keyframe column): not built")
+  return()
+endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CONVERT_LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil)
 
@@ -11,6 +15,7 @@ add_library(egomi_convert_lib STATIC
   dataset_publish.cpp dataset_merge.cpp dataset_check.cpp progress.cpp conversion_report.cpp convert_run.cpp)
 target_include_directories(egomi_convert_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(egomi_convert_lib PUBLIC egomi_math egomi_config egomi_parquet egomi_lerobot_video
+  egomi_sparks egomi_sparks_online
   nlohmann_json::nlohmann_json PRIVATE PkgConfig::CONVERT_LIBAV Threads::Threads)
 egomi_warnings(egomi_convert_lib)
 

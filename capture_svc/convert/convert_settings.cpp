@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "services/config/config.hpp"
+#include "sparks_svc/sparks_config.hpp"
 
 namespace egomi::convert {
 
@@ -25,6 +26,8 @@ ConvertSettings load_convert_settings(const std::string& config_file, const Conv
   s.preset = c.get<std::string>("preset", s.preset);
   s.allow_remux = c.get<bool>("allow_remux", s.allow_remux);
   s.robot_type = c.get<std::string>("robot_type", s.robot_type);
+  s.sparks = sparks::read_sparks_params(c.optional_child("sparks"));
+  if (const std::string e = sparks::validate(s.sparks); !e.empty()) c.fail("sparks", e);
   const config::Section v = c.optional_child("validation");
   ValidationSettings& t = s.validation;
   t.max_frame_gap_periods = v.get<double>("max_frame_gap_periods", t.max_frame_gap_periods, Range::at_least(1.0));
@@ -51,6 +54,7 @@ std::string settings_fingerprint(const ConvertSettings& s) {
       {"preset", s.preset},
       {"allow_remux", s.allow_remux},
       {"robot_type", s.robot_type},
+      {"sparks", sparks::sparks_info(s.sparks)},
       {"validation",
        {{"max_frame_gap_periods", v.max_frame_gap_periods},
         {"max_fps_deviation", v.max_fps_deviation},

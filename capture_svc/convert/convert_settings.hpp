@@ -10,6 +10,7 @@
 
 #include "services/math/rot6d.hpp"
 #include "services/math/trigger_mapping.hpp"
+#include "sparks_svc/sparks_params.hpp"
 
 namespace egomi::convert {
 
@@ -39,6 +40,7 @@ struct ConvertSettings {
   std::string preset;                             // empty: the codec's default (AV1 "12", H.264 "veryfast")
   bool allow_remux = true;                        // h264 datasets: copy the recorded stream when its timing is exact
   std::string robot_type = "egomi_rby1_yam";
+  sparks::SparksParams sparks;                    // the observation.sparks_keyframes column (docs/sparks.md)
 };
 
 // Reads `section` ("convert") of a config file over `base`; ConfigError on bad values or

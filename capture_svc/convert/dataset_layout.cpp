@@ -3,6 +3,8 @@
 
 #include <cstdio>
 
+#include "sparks_svc/sparks_params.hpp"
+
 namespace egomi::convert {
 namespace {
 using nlohmann::json;
@@ -40,20 +42,24 @@ std::vector<std::string> ee_dimension_names() {
   return n;
 }
 
-std::vector<ColumnSpec> staged_schema() {
+std::vector<ColumnSpec> staged_schema(int keyframes_K) {
   return {{kStateKey, ColumnType::kFloat32List, 29},
           {kActionKey, ColumnType::kFloat32List, 29},
           {"timestamp", ColumnType::kFloat32, 0},
-          {"frame_index", ColumnType::kInt64, 0}};
+          {"frame_index", ColumnType::kInt64, 0},
+          {sparks::kKeyframesKey, ColumnType::kInt64List, keyframes_K}};
 }
 
-std::vector<ColumnSpec> published_schema() {
-  std::vector<ColumnSpec> s = staged_schema();
+std::vector<ColumnSpec> published_schema(int keyframes_K) {
+  std::vector<ColumnSpec> s = staged_schema(keyframes_K);
+  const ColumnSpec keyframes = s.back();
+  s.pop_back();
   for (const char* c : {"episode_index", "index", "task_index"}) s.push_back({c, ColumnType::kInt64, 0});
+  s.push_back(keyframes);
   return s;
 }
 
-std::string huggingface_metadata() {
+std::string huggingface_metadata(int keyframes_K) {
   const json seq = {{"feature", hf_value("float32")}, {"length", 29}, {"_type", "Sequence"}};
   const json features = {{kStateKey, seq},
                          {kActionKey, seq},
@@ -61,11 +67,12 @@ std::string huggingface_metadata() {
                          {"frame_index", hf_value("int64")},
                          {"episode_index", hf_value("int64")},
                          {"index", hf_value("int64")},
-                         {"task_index", hf_value("int64")}};
+                         {"task_index", hf_value("int64")},
+                         {sparks::kKeyframesKey, {{"feature", hf_value("int64")}, {"length", keyframes_K}, {"_type", "Sequence"}}}};
   return json{{"info", {{"features", features}}}}.dump();
 }
 
-json info_features(int fps, const std::vector<VideoFeature>& videos) {
+json info_features(int fps, const std::vector<VideoFeature>& videos, int keyframes_K) {
   const json names = ee_dimension_names();
   json f = json::object();
   f[kStateKey] = {{"dtype", "float32"}, {"shape", {29}}, {"names", names}};
@@ -89,6 +96,7 @@ json info_features(int fps, const std::vector<VideoFeature>& videos) {
   f["episode_index"] = scalar_feature("int64");
   f["index"] = scalar_feature("int64");
   f["task_index"] = scalar_feature("int64");
+  f[sparks::kKeyframesKey] = {{"dtype", "int64"}, {"shape", {keyframes_K}}, {"names", nullptr}};
   return f;
 }
 

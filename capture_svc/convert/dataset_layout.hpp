@@ -35,14 +35,16 @@ std::string video_file(const std::string& key, int64_t episode_index);
 std::vector<std::string> ee_dimension_names();
 
 // Columns of a published episode file, in LeRobot's order: observation.state, action,
-// timestamp, frame_index, episode_index, index, task_index.
-std::vector<parquet::ColumnSpec> published_schema();
-// The columns the converter stages before indices are known (the first four).
-std::vector<parquet::ColumnSpec> staged_schema();
+// timestamp, frame_index, episode_index, index, task_index, then observation.sparks_keyframes
+// (int64[keyframes_K]).
+std::vector<parquet::ColumnSpec> published_schema(int keyframes_K);
+// The columns the converter stages before indices are known: state, action, timestamp,
+// frame_index and the keyframes.
+std::vector<parquet::ColumnSpec> staged_schema(int keyframes_K);
 
 // The `huggingface` key/value metadata of a published file (HF datasets' feature types,
 // so that fixed-length vectors load as Sequence(float32, length=29)).
-std::string huggingface_metadata();
+std::string huggingface_metadata(int keyframes_K);
 
 struct VideoFeature {
   std::string key;           // observation.images.<camera>
@@ -51,6 +53,6 @@ struct VideoFeature {
 };
 
 // The `features` object of info.json.
-nlohmann::json info_features(int fps, const std::vector<VideoFeature>& videos);
+nlohmann::json info_features(int fps, const std::vector<VideoFeature>& videos, int keyframes_K);
 
 }  // namespace egomi::convert

@@ -13,6 +13,7 @@
 #include "capture_svc/convert/file_util.hpp"
 #include "services/parquet/reader.hpp"
 #include "services/parquet/writer.hpp"
+#include "sparks_svc/sparks_params.hpp"
 
 namespace egomi::convert {
 namespace fs = std::filesystem;
@@ -37,21 +38,22 @@ json constant_stats(int64_t v, int64_t n) {
 
 // Frames file with the dataset-wide columns added.
 std::string write_published_frames(const std::string& staged_file, const std::string& out, int64_t episode_index,
-                                   int64_t first_index, int64_t task_index) {
+                                   int64_t first_index, int64_t task_index, int keyframes_K) {
   std::string error;
   const auto in = parquet::read_parquet_file(staged_file, &error);
   if (!in) return error;
-  const int s = in->find(kStateKey), a = in->find(kActionKey), t = in->find("timestamp"), f = in->find("frame_index");
-  if (s < 0 || a < 0 || t < 0 || f < 0) return staged_file + ": a staged column is missing";
+  const int s = in->find(kStateKey), a = in->find(kActionKey), t = in->find("timestamp"), f = in->find("frame_index"),
+            k = in->find(sparks::kKeyframesKey);
+  if (s < 0 || a < 0 || t < 0 || f < 0 || k < 0) return staged_file + ": a staged column is missing";
   const auto n = in->num_rows;
   std::vector<int64_t> ep(static_cast<std::size_t>(n), episode_index), index(static_cast<std::size_t>(n)),
       task(static_cast<std::size_t>(n), task_index);
   for (int64_t i = 0; i < n; ++i) index[static_cast<std::size_t>(i)] = first_index + i;
   parquet::WriterOptions options;
-  options.key_value_metadata = {{"huggingface", huggingface_metadata()}};
+  options.key_value_metadata = {{"huggingface", huggingface_metadata(keyframes_K)}};
   options.fsync_on_close = true;
   fs::create_directories(fs::path(out).parent_path());
-  auto w = parquet::Writer::open(out, published_schema(), options, &error);
+  auto w = parquet::Writer::open(out, published_schema(keyframes_K), options, &error);
   if (!w) return error;
   const parquet::ColumnValues cols[] = {std::span<const float>(in->columns[static_cast<std::size_t>(s)].floats),
                                         std::span<const float>(in->columns[static_cast<std::size_t>(a)].floats),
@@ -59,7 +61,8 @@ std::string write_published_frames(const std::string& staged_file, const std::st
                                         std::span<const int64_t>(in->columns[static_cast<std::size_t>(f)].ints),
                                         std::span<const int64_t>(ep),
                                         std::span<const int64_t>(index),
-                                        std::span<const int64_t>(task)};
+                                        std::span<const int64_t>(task),
+                                        std::span<const int64_t>(in->columns[static_cast<std::size_t>(k)].ints)};
   if (!w->append_columns(n, cols) || !w->close()) return w->error();
   return {};
 }
@@ -126,6 +129,7 @@ PublishResult publish_dataset(const std::string& dataset, const std::vector<std:
   }
   const json settings = eps.empty() ? json::object() : eps[0].episode["settings"];
   const int fps = settings.value("fps", 30);
+  const int keyframes_K = settings.contains("sparks") ? settings["sparks"].value("keyframes_K", 4) : 4;
 
   // Every episode must have the same cameras with the same size and codec.
   std::vector<VideoFeature> videos;
@@ -170,7 +174,7 @@ PublishResult publish_dataset(const std::string& dataset, const std::vector<std:
     if (fresh) tasks.push_back({{"task_index", it->second}, {"task", task}});
     const int64_t n = e["frames"].get<int64_t>();
     if (std::string err = write_published_frames(eps[i].dir + "/frames.parquet", built + "/" + data_file(idx), idx,
-                                                 frames, it->second);
+                                                 frames, it->second, keyframes_K);
         !err.empty()) {
       r.error = err;
       return r;
@@ -207,12 +211,13 @@ PublishResult publish_dataset(const std::string& dataset, const std::vector<std:
       {"splits", {{"train", "0:" + std::to_string(n_eps)}}},
       {"data_path", kDataPath},
       {"video_path", kVideoPath},
-      {"features", info_features(fps, videos)},
+      {"features", info_features(fps, videos, keyframes_K)},
       {"egomi",
        {{"rot6d_layout", settings.value("rot6d_layout", std::string("columns"))},
         {"frame", "robot base B (z up, x forward), from the VR-to-base alignment at each episode's first step"},
         {"state", "29-D [r6 L, p3 L, g L, r6 R, p3 R, g R, r6 H, p3 H], absolute, measured gripper closure"},
         {"action", "29-D, same poses, gripper closure commanded by the trigger (drive-by-wire intent)"},
+        {"sparks", settings.value("sparks", json::object())},
         {"settings", settings}}}};
   const std::pair<const char*, std::string> files[] = {{"meta/info.json", info.dump(4) + "\n"},
                                                        {"meta/episodes.jsonl", jsonl(episodes)},

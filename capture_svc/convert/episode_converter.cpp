@@ -13,6 +13,7 @@
 #include "capture_svc/lerobot_video/dataset_video.hpp"
 #include "capture_svc/lerobot_video/video_check.hpp"
 #include "services/parquet/writer.hpp"
+#include "sparks_svc/index_episode.hpp"
 
 namespace egomi::convert {
 namespace fs = std::filesystem;
@@ -53,9 +54,11 @@ lerobot_video::VideoOutputOptions video_options(const ConvertSettings& s) {
 struct Columns {
   std::vector<float> state, action, timestamp;
   std::vector<int64_t> frame_index;
+  std::vector<int64_t> keyframes;  // SPARKS, keyframes_K per row
+  int keyframes_K = 0;
 };
 
-Columns columns_of(const EpisodePlan& plan) {
+Columns columns_of(const EpisodePlan& plan, const ConvertSettings& settings) {
   const std::size_t n = plan.frames();
   Columns c;
   c.state.reserve(n * 29);
@@ -66,15 +69,18 @@ Columns columns_of(const EpisodePlan& plan) {
     c.timestamp.push_back(static_cast<float>(static_cast<double>(i) / plan.fps));
     c.frame_index.push_back(static_cast<int64_t>(i));
   }
+  c.keyframes_K = settings.sparks.keyframes_K;
+  c.keyframes = sparks::index_episode_from_state(c.state, settings.rot6d_layout, settings.sparks);
   return c;
 }
 
 std::string write_frames(const Columns& c, const std::string& path) {
   std::string error;
-  auto w = parquet::Writer::open(path, staged_schema(), {}, &error);
+  auto w = parquet::Writer::open(path, staged_schema(c.keyframes_K), {}, &error);
   if (!w) return error;
   const parquet::ColumnValues cols[] = {std::span<const float>(c.state), std::span<const float>(c.action),
-                                        std::span<const float>(c.timestamp), std::span<const int64_t>(c.frame_index)};
+                                        std::span<const float>(c.timestamp), std::span<const int64_t>(c.frame_index),
+                                        std::span<const int64_t>(c.keyframes)};
   if (!w->append_columns(static_cast<int64_t>(c.timestamp.size()), cols) || !w->close()) return w->error();
   return {};
 }
@@ -85,7 +91,8 @@ json column_stats(const Columns& c) {
   return {{kStateKey, vector_stats(c.state, 29)},
           {kActionKey, vector_stats(c.action, 29)},
           {"timestamp", scalar_stats(timestamp)},
-          {"frame_index", scalar_stats(frame_index)}};
+          {"frame_index", scalar_stats(frame_index)},
+          {sparks::kKeyframesKey, vector_stats(std::span<const int64_t>(c.keyframes), c.keyframes_K)}};
 }
 
 EpisodeOutcome reject(EpisodeOutcome out, Reasons reasons, const std::string& dataset, const std::string& fingerprint) {
@@ -224,7 +231,7 @@ EpisodeOutcome convert_episode(const std::string& raw_folder, const std::string&
     fs::remove_all(tmp_dir, ec);
     return reject(out, std::move(video_problems), dataset, fingerprint);
   }
-  const Columns columns = columns_of(plan);
+  const Columns columns = columns_of(plan, settings);
   if (std::string err = write_frames(columns, tmp_dir + "/frames.parquet"); !err.empty()) {
     fs::remove_all(tmp_dir, ec);
     out.error = err;

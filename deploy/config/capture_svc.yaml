@@ -42,3 +42,6 @@ convert:
     max_step_rotation_rad: 0.35
     min_length_s: 2.0
     max_length_s: 1000.0
+  sparks:                 # the observation.sparks_keyframes column (docs/sparks.md)
+    lookback_L: 100
+    keyframes_K: 4

@@ -22,6 +22,7 @@
 #include "capture_svc/convert/raw_episode.hpp"
 #include "raw_episode_builder.hpp"
 #include "services/parquet/reader.hpp"
+#include "sparks_svc/index_episode.hpp"
 #include "tests/support/dds_harness.hpp"
 #include "tests/support/process.hpp"
 
@@ -195,7 +196,8 @@ TEST_F(Convert, DuckDbReadsEveryParquetFileWithTheSourceValues) {
   ASSERT_EQ(dump["files"].size(), 2u);
   const std::vector<std::pair<std::string, std::string>> schema = {
       {"observation.state", "FLOAT[]"}, {"action", "FLOAT[]"}, {"timestamp", "FLOAT"}, {"frame_index", "BIGINT"},
-      {"episode_index", "BIGINT"},      {"index", "BIGINT"},   {"task_index", "BIGINT"}};
+      {"episode_index", "BIGINT"},      {"index", "BIGINT"},   {"task_index", "BIGINT"},
+      {"observation.sparks_keyframes", "BIGINT[]"}};
   // The source: the raw episodes in name order (episode index order), planned again here.
   const std::vector<std::string> sources = {"episode_20260101T000001Z_000001", "episode_20260101T000002Z_000002"};
   int64_t global = 0;
@@ -214,6 +216,11 @@ TEST_F(Convert, DuckDbReadsEveryParquetFileWithTheSourceValues) {
     ASSERT_TRUE(plan.plan);
     const json& rows = file["rows"];
     ASSERT_EQ(rows.size(), plan.plan->frames());
+    // The keyframe column is SPARKS run offline over the episode's head poses.
+    std::vector<float> state_rows;
+    for (const auto& row : plan.plan->state) state_rows.insert(state_rows.end(), row.begin(), row.end());
+    const std::vector<int64_t> keyframes =
+        egomi::sparks::index_episode_from_state(state_rows, egomi::math::Rot6dLayout::kColumns, egomi::sparks::SparksParams{});
     for (std::size_t r = 0; r < rows.size(); ++r) {
       auto hex = [](const egomi::convert::Row29& v) {
         std::string s;
@@ -237,6 +244,8 @@ TEST_F(Convert, DuckDbReadsEveryParquetFileWithTheSourceValues) {
       ASSERT_EQ(rows[r][3], std::to_string(r));
       ASSERT_EQ(rows[r][4], std::to_string(f));
       ASSERT_EQ(rows[r][5], std::to_string(global + static_cast<int64_t>(r)));
+      ASSERT_EQ(rows[r][7].size(), 4u);
+      for (std::size_t k = 0; k < 4; ++k) ASSERT_EQ(rows[r][7][k], std::to_string(keyframes[r * 4 + k])) << "row " << r;
     }
     global += static_cast<int64_t>(rows.size());
   }
