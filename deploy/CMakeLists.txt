@@ -1,4 +1,4 @@
-# Deployment files: Fast DDS profiles (copied into the build tree's share/ so executables
+# Deployment files: Fast DDS profiles, systemd units and host roles (copied into the build tree's share/ so executables
 # find them next to themselves, exactly as after install) and configuration examples.
 set(EGOMI_DDS_PROFILES_SRC ${CMAKE_CURRENT_SOURCE_DIR}/dds/egomi_profiles.xml)
 configure_file(${EGOMI_DDS_PROFILES_SRC} ${EGOMI_SHARE_DIR}/dds/egomi_profiles.xml COPYONLY)
@@ -13,3 +13,7 @@ foreach(plugin ${egomi_command_plugins})
   install(FILES ${plugin} DESTINATION ${CMAKE_INSTALL_DATADIR}/egomi/egomi-commands.d
     RENAME ${component}.bash)
 endforeach()
+
+# systemd unit templates and host roles, read by ./egomi install-systemd (docs/deploy.md).
+install(DIRECTORY systemd/ DESTINATION ${CMAKE_INSTALL_DATADIR}/egomi/systemd)
+install(DIRECTORY roles/ DESTINATION ${CMAKE_INSTALL_DATADIR}/egomi/roles)
