@@ -344,10 +344,20 @@ int PolicyGatewayService::run(dds::Node& node, ShutdownSignal& shutdown) {
         [this, &bad_image](const egomi::msg::KeyframeSet& set, const dds::SampleMeta&) {
           const std::size_t count = std::min<std::size_t>(set.count(), set.frames().size());
           const std::size_t want = keyframes_.size();
-          for (std::size_t j = 0; j < want && j < count; ++j) {
-            const auto& kf = set.frames()[count - std::min(count, want) + j];
+          const std::size_t filled = std::min(count, want);
+          for (std::size_t j = 0; j < want; ++j) {
             ImageSlot& slot = *keyframes_[j];
             const std::lock_guard lock(slot.mutex);
+            if (j >= filled) {
+              // Fewer keyframes than slots (a still head, the start of an episode): a black
+              // image, as the training data's -1 slots (docs/sparks.md); the set was received.
+              std::size_t bytes = 1;
+              for (const int64_t d : slot.preprocessor->shape()) bytes *= static_cast<std::size_t>(d);
+              slot.bytes.assign(bytes, 0);
+              slot.stamp_ns = set.stamp_ns() != 0 ? set.stamp_ns() : 1;
+              continue;
+            }
+            const auto& kf = set.frames()[count - filled + j];
             try {
               slot.preprocessor->process(kf.data().data(), kf.width_px(), kf.height_px(), kf.step_bytes(),
                                          kf.encoding(), kf.data().size(), slot.bytes);

@@ -387,7 +387,8 @@ void fill(Image& img, int width_px, int height_px, Rgb c, bool bgr) {
 // past; the head colour is settable, so a request tells which phase its image came from.
 class InputRig {
  public:
-  explicit InputRig(uint32_t domain, Rgb head = {200, 30, 60}, int64_t image_offset_ns = 0, int64_t age_ns = 0)
+  explicit InputRig(uint32_t domain, Rgb head = {200, 30, 60}, int64_t image_offset_ns = 0, int64_t age_ns = 0,
+                    uint8_t keyframe_count = 3)
       : participant_(dds::Participant::create(testing::localhost_options(domain, "input-rig"))),
         state_writer_(participant_, std::string(dds::topics::kStateEe), dds::QosProfile::kSensor),
         head_writer_(participant_, std::string(dds::topics::kCameraHead), dds::QosProfile::kImage),
@@ -403,7 +404,8 @@ class InputRig {
                        }),
         head_(head),
         image_offset_ns_(image_offset_ns),
-        age_ns_(age_ns) {
+        age_ns_(age_ns),
+        keyframe_count_(keyframe_count) {
     publisher_ = std::thread([this] { publish(); });
   }
   ~InputRig() {
@@ -440,7 +442,7 @@ class InputRig {
     auto keyframes = std::make_unique<msg::KeyframeSet>();
     fill(*left, 80, 60, kWristLeft, false);
     fill(*right, 80, 60, kWristRight, true);
-    keyframes->count(3);
+    keyframes->count(keyframe_count_);
     for (std::size_t k = 0; k < 3; ++k) fill(keyframes->frames()[k], 40, 30, kKeyframes[k], false);
     const Episode episode = Episode::synthetic();
     constexpr int64_t kPeriodNs = 100'000'000;
@@ -494,6 +496,7 @@ class InputRig {
   Rgb head_;
   int64_t image_offset_ns_;
   int64_t age_ns_;
+  uint8_t keyframe_count_;
   std::atomic<bool> stop_{false};
   std::thread publisher_;
 };
@@ -558,6 +561,29 @@ TEST(GatewayLoopbackTest, ObservationCarriesEveryCameraAndKeyframeResizedWithPad
       expect_colour(chw_pixel(r.images.at(key), 112, 10), {0, 0, 0}, "top pad");
       expect_colour(chw_pixel(r.images.at(key), 112, 214), {0, 0, 0}, "bottom pad");
     }
+    EXPECT_EQ(gateway->terminate(10.0), 0) << gateway->stderr_text();
+  }
+  std::filesystem::remove(config);
+  EXPECT_TRUE(shm.added().empty());
+}
+
+TEST(GatewayLoopbackTest, FewerKeyframesThanSlotsAreSentWithBlackImagesInTheEmptySlots) {
+  // A still head keeps SPARKS' memory short; the policy still gets an observation, with the
+  // empty slots black as in training (-1 in observation.sparks_keyframes).
+  const ShmSnapshot shm;
+  const DomainLease domain;
+  RecordingServer server;
+  const std::string config = write_assembly_config(server.port());
+  {
+    auto gateway = start_gateway(domain, config);
+    InputRig rig(domain.id(), {200, 30, 60}, 0, 0, 1);
+    ASSERT_TRUE(wait_until([&] { return server.count() >= 3; }, 30.0)) << gateway->stderr_text();
+    const SeenRequest r = server.last();
+    ASSERT_EQ(r.images.count("keyframe_0"), 1U);
+    ASSERT_EQ(r.images.count("keyframe_1"), 1U);
+    expect_colour(chw_pixel(r.images.at("keyframe_0"), 112, 112), kKeyframes[0], "the one keyframe, oldest slot");
+    ASSERT_EQ(r.images.at("keyframe_1").bytes.size(), 3U * 224 * 224);
+    expect_colour(chw_pixel(r.images.at("keyframe_1"), 112, 112), {0, 0, 0}, "the empty slot");
     EXPECT_EQ(gateway->terminate(10.0), 0) << gateway->stderr_text();
   }
   std::filesystem::remove(config);
