@@ -87,9 +87,9 @@ std::string eval_svg(const EvalResult& r) {
     << "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   s << "<text x=\"20\" y=\"24\" font-size=\"15\">SPARKS keyframe recall on the memory task ("
     << r.episodes.size() << " episodes, K=" << r.options.params.keyframes_K
-    << "): fraction of decision steps with a side-table frame in memory</text>\n";
+    << ")</text>\n<text x=\"20\" y=\"40\" font-size=\"12\">recall: the fraction of decision steps with a side-table frame in memory</text>\n";
   // Bars.
-  const int x0 = 60, y0 = 50, bh = 220, bw = 700;
+  const int x0 = 60, y0 = 60, bh = 210, bw = 700;
   s << "<line x1=\"" << x0 << "\" y1=\"" << y0 + bh << "\" x2=\"" << x0 + bw << "\" y2=\"" << y0 + bh
     << "\" stroke=\"black\"/>\n";
   for (int i = 0; i <= 4; ++i) {
