@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "services/config/config.hpp"
+#include "services/core/command_line.hpp"
 #include "sparks_svc/eval_report.hpp"
 #include "sparks_svc/sparks_config.hpp"
 
@@ -26,7 +27,7 @@ int main(int argc, char** argv) {
   app.add_option("--min-visible", o.min_visible_fraction, "fraction of the side table in view for a frame to show it")
       ->check(CLI::Range(0.01, 1.0));
   app.add_option("--output", output, "folder for eval.json and eval.svg");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = egomi::parse_command_line(app, argc, argv)) return *status;
   try {
     if (!config_path.empty()) {
       const int K = o.params.keyframes_K;

@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "services/config/config.hpp"
+#include "services/core/command_line.hpp"
 #include "sparks_svc/dataset_indexer.hpp"
 #include "sparks_svc/sparks_config.hpp"
 
@@ -22,7 +23,7 @@ int main(int argc, char** argv) {
   app.add_option("--lookback", lookback, "L, overrides the config");
   app.add_option("--keyframes", keyframes, "K, overrides the config");
   app.add_option("--alpha", alpha, "alpha, overrides the config");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = egomi::parse_command_line(app, argc, argv)) return *status;
   SparksParams params;
   try {
     if (!config_path.empty()) {

@@ -15,6 +15,7 @@ extern "C" {
 #include "capture_svc/convert/progress.hpp"
 #include "capture_svc/lerobot_video/libav_util.hpp"
 #include "services/config/config_error.hpp"
+#include "services/core/command_line.hpp"
 
 namespace {
 
@@ -51,7 +52,7 @@ int main(int argc, char** argv) {
   bool no_remux = false;
   app.add_flag("--no-remux", no_remux, "always re-encode, even when the recorded timing is exact");
   app.add_option("--progress", progress, "auto (bar on a terminal), bar, or lines")->check(CLI::IsMember({"auto", "bar", "lines"}));
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = egomi::parse_command_line(app, argc, argv)) return *status;
   const auto s = egomi::convert::parse_shard(shard);
   if (!s) {
     std::fprintf(stderr, "convert: --shard '%s': expected i/N with 0 <= i < N\n", shard.c_str());

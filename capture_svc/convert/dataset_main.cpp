@@ -8,6 +8,7 @@
 
 #include "capture_svc/convert/dataset_check.hpp"
 #include "capture_svc/convert/dataset_merge.hpp"
+#include "services/core/command_line.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app("Operations on LeRobot v2.1 datasets made by ./egomi convert", "egomi_dataset");
@@ -19,7 +20,7 @@ int main(int argc, char** argv) {
   merge->add_option("shards", shards, "shard dataset folders")->required();
   CLI::App* check = app.add_subcommand("check", "check that each video has one frame per row at pts = i/fps");
   check->add_option("dataset", dataset, "dataset folder")->required();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = egomi::parse_command_line(app, argc, argv)) return *status;
   if (merge->parsed()) {
     const egomi::convert::MergeResult r = egomi::convert::merge_datasets(out, shards);
     if (!r.ok) {

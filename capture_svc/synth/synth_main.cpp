@@ -22,6 +22,7 @@
 #include "capture_svc/recorder/episode_recorder.hpp"
 #include "capture_svc/synth/operator_script.hpp"
 #include "services/core/clock.hpp"
+#include "services/core/command_line.hpp"
 
 namespace {
 
@@ -217,7 +218,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"dropped_frames", "tracking_glitch", "cutoff"}));
   app.add_option("--width", o.width_px, "camera width (px)")->check(CLI::Range(64, 1280));
   app.add_option("--height", o.height_px, "camera height (px)")->check(CLI::Range(48, 720));
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = egomi::parse_command_line(app, argc, argv)) return *status;
   rec::RecorderOptions ro;
   ro.output_dir = o.output_dir;
   for (const char* name : {"head", "wrist_left", "wrist_right"}) ro.cameras.push_back({name, kCameraFps, o.width_px, o.height_px});

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <optional>
 
+#include "services/core/command_line.hpp"
 #include "services/core/log.hpp"
 #include "services/dds/dds_error.hpp"
 
@@ -87,11 +88,7 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
   CommonOptions common_options;
   add_common_options(app, common_options, name);
   service.add_options(app);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const auto status = egomi::parse_command_line(app, argc, argv)) return *status;
   const std::string instance = common_options.section.empty() ? name : common_options.section;
   try {
     init_logging(instance, parse_log_level(common_options.log_level));

@@ -361,6 +361,9 @@ TEST_F(Convert, ResumingWithOtherSettingsIsRefused) {
   EXPECT_NE(out.find("other settings"), std::string::npos) << out;
   EXPECT_EQ(run({raw_.string(), (root_ / "x").string(), "--shard", "2/2"}, &out), 2);
   EXPECT_NE(out.find("--shard"), std::string::npos) << out;
+  EXPECT_EQ(run({}, &out), 2) << "no arguments";
+  EXPECT_NE(out.find("raw_dir is required"), std::string::npos) << out;
+  EXPECT_EQ(run({"--help"}, &out), 0);
 }
 
 TEST_F(Convert, OpenpiModuleRoundTripsDatasetRows) {
