@@ -244,7 +244,15 @@ TEST_F(VrBrowser, PosesArriveConvertedAndStampedAndTriggersDriveTheGripper) {
   const int64_t now_real_ns = realtime_ns();
   ASSERT_GE(frames_.size(), static_cast<std::size_t>(kFakeFrames * 0.9)) << "vr/frame is best effort, but on loopback";
 
-  // --- vr/frame: the fake's known poses, converted; seq and stamps.
+  // --- vr/frame: the fake's known poses, converted; seq and stamps. vr/frame is best
+  // effort: a sample can arrive after a newer one (Fast DDS moves a writer from UDP to shared
+  // memory once discovery completes), so the publisher's order, seq, is what is checked;
+  // arrivals out of that order must stay rare.
+  std::size_t late_arrivals = 0;
+  for (std::size_t i = 1; i < frames_.size(); ++i) late_arrivals += frames_[i].frame.seq() < frames_[i - 1].frame.seq();
+  EXPECT_LE(late_arrivals, frames_.size() / 50) << "frames arriving out of order";
+  std::stable_sort(frames_.begin(), frames_.end(),
+                   [](const Received& a, const Received& b) { return a.frame.seq() < b.frame.seq(); });
   std::map<int64_t, float> left_trigger_at_stamp;
   std::size_t seq_gaps = 0;
   std::vector<double> display_minus_stamp_ms;
@@ -304,8 +312,10 @@ TEST_F(VrBrowser, PosesArriveConvertedAndStampedAndTriggersDriveTheGripper) {
   // sample's stamp, at >= 50 Hz while frames flow, none after the page went silent.
   ASSERT_GT(left_.size(), 0U);
   ASSERT_GT(right_.size(), 0U);
-  const int64_t first_frame_rx = frames_.front().rx_mono_ns;
-  const int64_t last_frame_rx = frames_.back().rx_mono_ns;
+  const auto [first_rx, last_rx] = std::minmax_element(
+      frames_.begin(), frames_.end(), [](const Received& a, const Received& b) { return a.rx_mono_ns < b.rx_mono_ns; });
+  const int64_t first_frame_rx = first_rx->rx_mono_ns;
+  const int64_t last_frame_rx = last_rx->rx_mono_ns;
   std::size_t matched = 0;
   std::size_t in_window = 0;
   const int64_t window_start = first_frame_rx + 500'000'000;
