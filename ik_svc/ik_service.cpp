@@ -55,7 +55,7 @@ void IkService::configure(const config::Section& section) {
   const double max_reach_m = section.get<double>("max_reach_m", 2.5, Range::positive());
   const double min_z_m = section.get<double>("min_z_m", -0.2, Range{-10.0, 10.0});
   joint_jump_rad_ = section.get<double>("joint_jump_rad", 0.3, Range::positive());
-  target_timeout_s_ = section.get<double>("target_timeout_s", 1.0, Range::positive());
+  target_timeout_s_ = section.get<double>("target_timeout_s", 0.15, Range::positive());
   warm_start_measured_ = section.one_of("warm_start", {"previous", "measured"}, "previous") == "measured";
   body_ = read_solver(section.optional_child("body"), 0.4 / rate_hz_);
   const config::Section head = section.optional_child("head");
@@ -115,7 +115,7 @@ void IkService::body_loop(dds::Node& node, ShutdownSignal& shutdown) {
       residuals_.body_right_mm = 1e3 * r.position_error_m[1];
       residuals_.body_ms = 1e3 * r.solve_time_s;
     }
-    if (q_cmd.size() != 0) {
+    if (q_cmd.size() != 0 && target) {  // no fresh target: silence, so the drivers damp
       const int firsts[3] = {0, kLeftArmOffset, kRightArmOffset};
       for (std::size_t g = 0; g < 3; ++g) {
         if (!writers[g]->write(make_command(q_cmd, firsts[g], kGroupSizes[g], cmd_stamp_ns, seq))) {
@@ -167,7 +167,7 @@ void IkService::head_loop(dds::Node& node, ShutdownSignal& shutdown) {
       residuals_.head_mm = 1e3 * r.position_error_m[0];
       residuals_.head_ms = 1e3 * r.solve_time_s;
     }
-    if (q_cmd.size() != 0) {
+    if (q_cmd.size() != 0 && target) {  // no fresh target: silence, so the drivers damp
       if (!writer->write(make_command(q_cmd, 0, kNeckDof, cmd_stamp_ns, seq++))) {
         node.health().errors().count("write_failed");
       }

@@ -56,7 +56,7 @@ class IkService final : public dds::Service {
   math::Rot6dLayout layout_ = math::kDefaultRot6dLayout;
   double rate_hz_ = 50.0;
   double joint_jump_rad_ = 0.5;
-  double target_timeout_s_ = 1.0;
+  double target_timeout_s_ = 0.15;
   bool warm_start_measured_ = false;
   bool head_torso_measured_ = false;
   SolverConfig body_, head_;

@@ -1,7 +1,8 @@
 // ik_svc as a real process over real Fast DDS: measured joints and a reachable target/ee in,
 // joint commands for all four groups out, converging to the target within the limits;
 // state/ee is the FK of the measured joints stamped with their measurement time; a NaN
-// target is rejected, counted on health, and the last command held. Nothing is left in
+// target is rejected, counted on health, and the last command held; without targets the
+// commands stop (so the drivers damp). Nothing is left in
 // /dev/shm after a clean stop.
 #include <gtest/gtest.h>
 
@@ -152,6 +153,25 @@ TEST(IkSvcDdsTest, TargetInJointCommandsOutAndFkStateWithMeasurementStamps) {
       const std::lock_guard<std::mutex> lock(seen.mutex);
       EXPECT_LE((seen.command[2] - held).cwiseAbs().maxCoeff(), 1e-6) << "command moved on a NaN target";
     }
+    // No target for target_timeout_s (0.15 s): no command at all, so the drivers damp. The
+    // joint states keep coming, as they do when only the gateway is gone.
+    const auto total_commands = [&] {
+      const std::lock_guard<std::mutex> lock(seen.mutex);
+      return seen.commands[0] + seen.commands[1] + seen.commands[2] + seen.commands[3];
+    };
+    const int64_t targets_stopped_ns = monotonic_ns();
+    int last_total = total_commands();
+    int64_t last_change_ns = targets_stopped_ns;
+    ASSERT_TRUE(testing::wait_until([&] {
+      publish_all(false);
+      const int now_total = total_commands();
+      if (now_total != last_total) {
+        last_total = now_total;
+        last_change_ns = monotonic_ns();
+      }
+      return monotonic_ns() - last_change_ns > s_to_ns(0.5);
+    }, 5.0, 0.02)) << "joint commands kept coming without a target";
+    EXPECT_LE(ns_to_s(last_change_ns - targets_stopped_ns), 0.15 + 0.1) << "commands went on for too long";
     cmd_readers.clear();
     EXPECT_EQ(svc.terminate(10.0), std::optional<int>(0)) << svc.stderr_text();
   }
