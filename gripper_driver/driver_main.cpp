@@ -4,8 +4,11 @@
 // Wiring only: configuration, node, loop; the behaviour is GripperDriver's.
 #include <spdlog/spdlog.h>
 
+#include "egomi_msgs/EStop.h"
+
 #include <cmath>
 
+#include "egomi_msgs/EStop.h"
 #include "egomi_msgs/Gripper.h"
 #include "gripper_driver/gripper_driver.hpp"
 #include "services/core/clock.hpp"
@@ -66,6 +69,7 @@ class GripperDriverService final : public egomi::dds::Service {
     auto& nan_speed_force = errors.counter("nan_speed_force");
     auto& out_of_range = errors.counter("command_out_of_range");
     auto& reactivations = errors.counter("reactivate_requested");
+    auto& estop_dropped = errors.counter("command_during_estop");
     auto writer = node.writer<GripperState>(egomi::dds::topics::gripper_state(side_),
                                             egomi::dds::QosProfile::kSensor);
     auto reader = node.reader<GripperCommand>(
@@ -82,7 +86,16 @@ class GripperDriverService final : public egomi::dds::Service {
           if (!in_unit(c.closure()) || !in_unit(c.speed()) || !in_unit(c.force())) {
             return out_of_range.increment();
           }
-          driver.set_command({c.closure(), c.speed(), c.force()});
+          if (!driver.set_command({c.closure(), c.speed(), c.force()})) estop_dropped.increment();
+        });
+    // system/estop: stop the fingers where they are; commands are dropped until its release.
+    auto estop_reader = node.reader<egomi::msg::EStop>(
+        std::string(egomi::dds::topics::kEStop), egomi::dds::QosProfile::kLatched,
+        [&](const egomi::msg::EStop& e, const egomi::dds::SampleMeta&) {
+          driver.set_estop(e.engaged());
+          spdlog::warn("e-stop {} by {}: {}", e.engaged() ? "ENGAGED" : "released", e.source().to_string(),
+                       e.reason().to_string());
+          node.health().set_message(e.engaged() ? "e-stop engaged by " + e.source().to_string() : "");
         });
     auto& loop = node.health().add_loop("bus", options_.poll_rate_hz, 1.0);
     node.ready();
@@ -93,7 +106,8 @@ class GripperDriverService final : public egomi::dds::Service {
     auto last_state = egomi::msg::LIFECYCLE_FINALIZED;
     std::string last_fault = "-";
     while (!shutdown.requested()) {
-      const double wait_s = egomi::ns_to_s(driver.next_due_mono_ns() - egomi::monotonic_ns());
+      // At most 1 ms asleep, so that an e-stop's stop goes out without waiting for the next poll.
+      const double wait_s = std::min(egomi::ns_to_s(driver.next_due_mono_ns() - egomi::monotonic_ns()), 0.001);
       if (wait_s > 0 && shutdown.wait_for(wait_s)) break;
       const int64_t t0 = egomi::monotonic_ns();
       if (!driver.step()) continue;

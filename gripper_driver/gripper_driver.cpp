@@ -20,9 +20,17 @@ GripperDriver::GripperDriver(DriverOptions options, ErrorCounters& errors)
   backoff_s_ = options_.reconnect_min_s;
 }
 
-void GripperDriver::set_command(const DriverCommand& command) {
+bool GripperDriver::set_command(const DriverCommand& command) {
   const std::lock_guard lock(mutex_);
+  if (estop_) return false;
   pending_ = command;
+  return true;
+}
+
+void GripperDriver::set_estop(bool engaged) {
+  const std::lock_guard lock(mutex_);
+  estop_ = engaged;
+  if (engaged) pending_.reset();
 }
 
 void GripperDriver::request_reactivation() {
@@ -69,7 +77,15 @@ bool GripperDriver::try_open() {
 
 bool GripperDriver::step() {
   const int64_t now = monotonic_ns();
-  if (now < next_due_ns_) return false;
+  bool estop = false;
+  {
+    const std::lock_guard lock(mutex_);
+    estop = estop_;
+  }
+  // A stop not yet written goes out as soon as the device allows another request.
+  const bool stop_due = estop && phase_ == Phase::kRunning && written_ && written_->rGTO &&
+                        now >= last_request_ns_ + s_to_ns(options_.min_request_interval_s);
+  if (now < next_due_ns_ && !stop_due) return false;
   if (phase_ == Phase::kClosed) return try_open();
   bool reactivate = false;
   {
@@ -244,9 +260,26 @@ bool GripperDriver::transact(Phase phase) {
     }
     case Phase::kRunning: {
       std::optional<DriverCommand> command;
+      bool estop = false;
       {
         const std::lock_guard lock(mutex_);
         command = pending_;
+        estop = estop_;
+      }
+      if (estop) {
+        if (written_ && written_->rGTO) {
+          CommandRegisters stop = *written_;
+          stop.rGTO = false;
+          const Registers r = stop.to_registers();
+          uint16_t regs[kRegisterCount] = {};
+          if (on_bus_outcome(master_.write_and_read_registers(kCommandAddress, kRegisterCount, r.data(),
+                                                              kStatusAddress, kRegisterCount, regs))) {
+            written_ = stop;
+            accept_status(regs, kRegisterCount);
+          }
+          return true;
+        }
+        return poll_status(kRegisterCount);
       }
       if (command) {
         const CommandRegisters c = CommandRegisters::go_to(

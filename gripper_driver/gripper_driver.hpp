@@ -16,8 +16,13 @@
 // gripper holds the last one (after activation: nothing is commanded, the fingers stay).
 // Bus errors (timeouts, bad CRC, wrong slave, ...) are counted by reason in `errors`.
 //
+// E-stop (set_estop): the fingers are stopped where they are (rGTO = 0, written as soon as the
+// device allows: min_request_interval_s after the previous request, not at the next poll),
+// commands are dropped while it is engaged, and after its release nothing moves until a new
+// command arrives. A Robotiq gripper has no damping mode; stopping keeps a grasped object.
+//
 // Threading: step(), reading() and next_due_mono_ns() from the loop thread only;
-// set_command() and request_reactivation() from any thread.
+// set_command(), set_estop() and request_reactivation() from any thread.
 #pragma once
 
 #include <cstdint>
@@ -71,7 +76,9 @@ class GripperDriver {
  public:
   GripperDriver(DriverOptions options, ErrorCounters& errors);
 
-  void set_command(const DriverCommand& command);
+  // False (the command dropped) while the e-stop is engaged.
+  bool set_command(const DriverCommand& command);
+  void set_estop(bool engaged);
   void request_reactivation();
 
   // Performs at most one bus transaction (or one reopen attempt) if it is due; returns
@@ -112,6 +119,7 @@ class GripperDriver {
   std::mutex mutex_;  // guards the mailbox below
   std::optional<DriverCommand> pending_;
   bool reactivate_ = false;
+  bool estop_ = false;
 };
 
 }  // namespace egomi::gripper

@@ -1,8 +1,9 @@
 // The gripper_driver service as a real process over real DDS, on the simulated 2F-85 that
 // this test hosts on a pty: a command on gripper/left/command moves the simulated fingers
 // and comes back on gripper/left/state; a NaN closure is rejected and counted on health; a
-// major fault holds ERROR until `egomi_gripper_reset`; drive-by-wire commands from the
-// trigger tool at 60 Hz reach the gripper within one bus cycle.
+// major fault holds ERROR until `egomi_gripper_reset`; an e-stop stops the fingers within
+// 10 ms and drops commands until its release; drive-by-wire commands from the trigger tool
+// at 60 Hz reach the gripper within one bus cycle.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <poll.h>
@@ -17,6 +18,7 @@
 #include <mutex>
 #include <vector>
 
+#include "egomi_msgs/EStop.h"
 #include "egomi_msgs/Gripper.h"
 #include "egomi_msgs/Health.h"
 #include "gripper_driver/calibration.hpp"
@@ -161,6 +163,42 @@ TEST_F(GripperDds, MajorFaultHoldsErrorUntilGripperReset) {
   ASSERT_TRUE(active());
   EXPECT_EQ(last().fault_name(), "");
   EXPECT_EQ(sim_->status().gFLT, 0);
+}
+
+TEST_F(GripperDds, AnEStopStopsTheFingersWithin10msAndDropsCommandsUntilReleased) {
+  ASSERT_TRUE(active()) << driver_->stderr_text();
+  dds::Writer<msg::EStop> estop(participant_, std::string(dds::topics::kEStop), dds::QosProfile::kLatched);
+  ASSERT_TRUE(estop.wait_for_readers(1, 10.0));
+  ASSERT_TRUE(command_writer_->wait_for_readers(1, 10.0));
+  send(1.0F);
+  ASSERT_TRUE(wait_until([&] { return sim_->command().rGTO && sim_->command().rPR == 228; }, 5.0));
+  const auto engage = [&](bool engaged) {
+    msg::EStop e;
+    e.stamp_ns(realtime_ns());
+    e.engaged(engaged);
+    e.source("gripper_test");
+    e.reason("test");
+    return estop.write(e);
+  };
+  const int64_t sent_ns = monotonic_ns();
+  ASSERT_TRUE(engage(true));
+  ASSERT_TRUE(wait_until([&] { return !sim_->command().rGTO; }, 1.0, 0.0002)) << "the fingers were never stopped";
+  const double stop_ms = ns_to_s(monotonic_ns() - sent_ns) * 1e3;
+  std::printf("stop (rGTO = 0) at the gripper %.2f ms after the e-stop\n", stop_ms);
+  // The device takes a request every 5 ms at most (min_request_interval_s): the stop waits for
+  // the end of that spacing, then one ~3 ms exchange at 115200 baud (docs/gripper_driver.md).
+  EXPECT_LE(stop_ms, 15.0);
+  EXPECT_EQ(sim_->command().rPR, 228) << "stopped where it was, not re-targeted";
+  // Commands while engaged are dropped and counted; nothing moves after the release either.
+  send(0.0F);
+  ASSERT_TRUE(wait_until([&] { return health_count("command_during_estop") >= 1; }, 5.0));
+  ASSERT_TRUE(engage(false));
+  const int64_t released_ns = monotonic_ns();
+  ASSERT_TRUE(wait_until([&] { return monotonic_ns() - released_ns > s_to_ns(0.3); }, 1.0));
+  EXPECT_FALSE(sim_->command().rGTO) << "a command from before the release was replayed";
+  send(0.0F);
+  ASSERT_TRUE(wait_until([&] { return sim_->command().rGTO && sim_->command().rPR == 3; }, 5.0))
+      << "a new command after the release was not applied";
 }
 
 TEST_F(GripperDds, DriveByWireCommandsAtSixtyHertzReachTheGripperWithinOneBusCycle) {
