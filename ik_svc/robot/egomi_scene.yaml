@@ -17,6 +17,9 @@ neck:
   # Neck base on a torso link (X_TN, T = mount_link of the body).
   mount_link: torso_link_5
   X_TN: {xyz: [0.022, 0.0, 0.12], rpy: [0.0, 0.0, 0.0]}
-  # Head camera on the neck flange (X_FC, the paper's T_head->cam): optical frame looking
-  # along the flange's z axis.
-  X_FC: {xyz: [0.0, 0.0, 0.03], rpy: [0.0, 0.0, 0.0]}
+  # Head camera on the neck flange (X_FC, the paper's T_head->cam). The camera looks along the
+  # flange's z axis; C is the head frame H of the 29-D vector (docs/architecture.md): x along
+  # the optical axis, y left, z up in the image, as the VR head pose after openxr_to_robot and
+  # the simulated camera's view. rpy (0, -pi/2, 0): x_C = z_F, y_C = y_F, z_C = -x_F, which
+  # makes the image upright with the neck at its zero pose.
+  X_FC: {xyz: [0.0, 0.0, 0.03], rpy: [0.0, -1.5707963267948966, 0.0]}

@@ -50,8 +50,12 @@ TEST(RobotSceneTest, NeckBaseFollowsTheTorsoThroughTheMount) {
                                                 "neck_base", "neck_flange")
                                      .forward_kinematics(q_neck);
   const Eigen::Isometry3d X_WC = scene.X_WC(q_torso, q_neck);
-  EXPECT_LE(((X_WN * X_NF * pose_from_xyz_rpy({0, 0, 0.03}, {0, 0, 0})).matrix() - X_WC.matrix())
+  EXPECT_LE(((X_WN * X_NF * pose_from_xyz_rpy({0, 0, 0.03}, {0, -M_PI / 2, 0})).matrix() - X_WC.matrix())
                 .cwiseAbs().maxCoeff(), 1e-12);
+  // The head frame's convention (x forward along the optical axis = the flange's z, z up).
+  const Eigen::Matrix3d R_FC = (X_NF.inverse() * X_WN.inverse() * X_WC).linear();
+  EXPECT_LE((R_FC.col(0) - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
+  EXPECT_LE((R_FC.col(2) + Eigen::Vector3d::UnitX()).norm(), 1e-12);
 }
 
 std::filesystem::path write_scene(const std::string& name, const std::string& text) {
