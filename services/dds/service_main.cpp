@@ -65,9 +65,9 @@ NodeOptions node_options(const CommonOptions& o, const config::Section& common,
   const auto file_domain = dds.get<int64_t>("domain_id", 0, config::Range{0, 232});
   p.domain_id = o.domain_id ? *o.domain_id
                             : domain_from_env().value_or(static_cast<uint32_t>(file_domain));
-  p.participant_profile = !o.participant_profile.empty()
-                              ? o.participant_profile
-                              : dds.get<std::string>("participant_profile", "egomi.localhost");
+  // Every key is read whatever the command line says, so that none counts as unknown.
+  const auto file_profile = dds.get<std::string>("participant_profile", "egomi.localhost");
+  p.participant_profile = !o.participant_profile.empty() ? o.participant_profile : file_profile;
   const std::string file_profiles = dds.get<std::string>("profiles_file", "");
   p.profiles_file = !o.profiles_file.empty() ? o.profiles_file : file_profiles;
   if (p.profiles_file.empty() && std::getenv("EGOMI_DDS_PROFILES") == nullptr) {
