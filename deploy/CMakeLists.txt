@@ -17,3 +17,13 @@ endforeach()
 # systemd unit templates and host roles, read by ./egomi install-systemd (docs/deploy.md).
 install(DIRECTORY systemd/ DESTINATION ${CMAKE_INSTALL_DATADIR}/egomi/systemd)
 install(DIRECTORY roles/ DESTINATION ${CMAKE_INSTALL_DATADIR}/egomi/roles)
+
+# DDS Security templates and `./egomi security` (docs/security.md); the multi-host profile
+# generator `./egomi dds-profiles` lives in dds/ (docs/multi_host.md).
+install(DIRECTORY security/ DESTINATION ${CMAKE_INSTALL_DATADIR}/egomi/security)
+install(FILES dds/commands.bash dds/egomi_discovery_server@.service DESTINATION ${CMAKE_INSTALL_DATADIR}/egomi/dds)
+
+# egomi_launch (`./egomi up`), egomi_status (`./egomi status`) and the episode monitor of
+# `./egomi demo` (docs/demo.md).
+add_subdirectory(launcher)
+add_subdirectory(episode)

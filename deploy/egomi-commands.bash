@@ -1,6 +1,8 @@
 # deploy: `./egomi install-systemd --role NAME [--prefix P] [--root DIR] [--dry-run]`.
 # Installs one host role's systemd units (deploy/roles/NAME.role lists them, deploy/systemd/
 # holds them), the `egomi` system user and the config files, and enables egomi.target.
+# Also `./egomi up` (a role's units in the foreground, egomi_launch) and `./egomi status` (the
+# health table, egomi_status), and the verbs of security/ and dds/, at the end of this file.
 # Sourced by ./egomi (see docs/egomi-cli.md); docs/deploy.md explains the units.
 
 deploy_systemd_usage() {
@@ -149,3 +151,38 @@ cmd_install_systemd() {
 }
 
 egomi_command install-systemd "install a host role's systemd units, user and configs: --role robot|gpu|rig|sim|demo" cmd_install_systemd
+
+# ---- up / status -----------------------------------------------------------------------------
+# `./egomi up [--sim] [--config FILE] [--role NAME] [...] [-- JOB...]`: a role's units in the
+# foreground (egomi_launch, docs/deploy.md "Running in the foreground"); `./egomi status`: the
+# live health table (egomi_status). Both build first when run from a source tree.
+cmd_up() {
+  local a
+  for a in "$@"; do
+    [[ $a == --help || $a == -h ]] && { cmd_build >/dev/null; exec "$EGOMI_BIN/egomi_launch" --help; }
+    [[ $a == -- ]] && break
+  done
+  cmd_build
+  exec "$EGOMI_BIN/egomi_launch" --share "$EGOMI_SHARE" --bin-dir "$EGOMI_BIN" "$@"
+}
+
+cmd_status() {
+  cmd_build >/dev/null
+  local quiet=(--log-level warn)
+  [[ " $* " == *" --log-level"* ]] && quiet=()
+  exec "$EGOMI_BIN/egomi_status" "${quiet[@]}" "$@"
+}
+
+egomi_command up "the stack (or one host's role) in the foreground until Ctrl-C: --sim | --role NAME [--config FILE]" cmd_up
+egomi_command status "live table of every service's health (rates, latencies, errors): [--once]" cmd_status
+
+# ---- security, several hosts -----------------------------------------------------------------
+# `./egomi security init|verify` (deploy/security, docs/security.md) and the multi-host DDS
+# profiles (deploy/dds, docs/multi_host.md) keep their verbs next to their files.
+for egomi_deploy_plugin in "$EGOMI_SHARE/security/commands.bash" "$EGOMI_SHARE/dds/commands.bash"; do
+  if [[ -f $egomi_deploy_plugin ]]; then
+    # shellcheck source=/dev/null
+    source "$egomi_deploy_plugin"
+  fi
+done
+unset egomi_deploy_plugin

@@ -13,7 +13,8 @@ add_dependencies(systemd_health_test egomi_test_peer)
 add_test(NAME install_tree COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(install_tree PROPERTIES LABELS integration TIMEOUT 120 RESOURCE_LOCK dev_shm)
 add_test(NAME demo_runs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/demo_test.sh ${PROJECT_SOURCE_DIR})
-set_tests_properties(demo_runs PROPERTIES LABELS integration TIMEOUT 300 RESOURCE_LOCK dev_shm
+# The whole simulated robot: alone on the machine (RUN_SERIAL), as a user would run it.
+set_tests_properties(demo_runs PROPERTIES LABELS integration TIMEOUT 300 RESOURCE_LOCK dev_shm RUN_SERIAL TRUE
   ENVIRONMENT "EGOMI_BUILD_DIR=${CMAKE_BINARY_DIR}")
 
 # Components' own integration tests, one folder each.

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The systemd units and `./egomi install-systemd`, without booting anything:
 #   1. every unit in deploy/systemd has the directives docs/deploy.md promises, and the roles
-#      name only existing units (sim = robot + gpu + rig + the replay server);
+#      name only existing units (sim = robot + gpu + rig + the replay server + the simulators);
 #   2. install-systemd --dry-run changes nothing; a real install into a scratch root writes the
 #      units, the egomi system user, the configs and the enable links, and a second run keeps
 #      the operator's configs;
@@ -62,11 +62,17 @@ for r in "$roles_dir"/*.role; do
     [[ -f $units_dir/$t ]] || fail "role $role names $u, but deploy/systemd/$t does not exist"
   done < <(role_units "$role")
 done
-expected_sim=$( (role_units robot; role_units gpu; role_units rig; echo egomi_replay_server.service) | sort)
-[[ $(role_units sim | sort) == "$expected_sim" ]] || fail "role sim is not robot + gpu + rig + the replay server"
+simulators="egomi_motor_sim@torso.service egomi_motor_sim@arm_left.service egomi_motor_sim@arm_right.service
+egomi_motor_sim@neck.service egomi_gripper_sim@left.service egomi_gripper_sim@right.service"
+expected_sim=$( (role_units robot; role_units gpu; role_units rig; echo egomi_replay_server.service; tr ' ' '\n' <<<"$simulators") | sort)
+[[ $(role_units sim | sort) == "$expected_sim" ]] || fail "role sim is not robot + gpu + rig + the replay server + the simulators"
 for f in "$units_dir"/*.service; do
-  u=$(basename "$f"); u=${u/@.service/@left.service}
-  grep -qxF "$u" "$roles_dir"/*.role || fail "$(basename "$f") is in no role"
+  u=$(basename "$f")
+  if [[ $u == *@.service ]]; then
+    cat "$roles_dir"/*.role | grep -qE "^${u%@.service}@[a-z_]+\.service\$" || fail "$u is in no role (no instance)"
+  else
+    grep -qxF "$u" "$roles_dir"/*.role || fail "$u is in no role"
+  fi
 done
 
 # ---- 2. install-systemd ------------------------------------------------------------------------

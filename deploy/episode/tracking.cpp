@@ -1,0 +1,95 @@
+// Tracking errors: see tracking.hpp.
+#include "deploy/episode/tracking.hpp"
+
+#include <algorithm>
+#include <cassert>
+
+#include "services/math/se3.hpp"
+
+namespace egomi::episode {
+
+const char* effector_name(Effector e) {
+  switch (e) {
+    case Effector::kLeft: return "left hand";
+    case Effector::kRight: return "right hand";
+    case Effector::kHead: return "head";
+  }
+  return "?";
+}
+
+const Eigen::Isometry3d& pose_of(const math::EeSample& s, Effector e) {
+  switch (e) {
+    case Effector::kLeft: return s.X_WL;
+    case Effector::kRight: return s.X_WR;
+    case Effector::kHead: return s.X_WH;
+  }
+  return s.X_WH;
+}
+
+namespace {
+
+Eigen::Isometry3d interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double u) {
+  const Eigen::Quaterniond qa(a.linear());
+  const Eigen::Quaterniond qb(b.linear());
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = qa.slerp(u, qb).normalized().toRotationMatrix();
+  X.translation() = (1.0 - u) * a.translation() + u * b.translation();
+  return X;
+}
+
+}  // namespace
+
+Eigen::Isometry3d pose_at(const Trajectory& trajectory, Effector e, double t_s) {
+  assert(!trajectory.empty());
+  const auto& t = trajectory.t_s;
+  if (t_s <= t.front()) return pose_of(trajectory.ee.front(), e);
+  if (t_s >= t.back()) return pose_of(trajectory.ee.back(), e);
+  const auto hi = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), t_s) - t.begin());
+  const std::size_t lo = hi - 1;
+  const double span_s = t[hi] - t[lo];
+  const double u = span_s > 0.0 ? (t_s - t[lo]) / span_s : 0.0;
+  return interpolate(pose_of(trajectory.ee[lo], e), pose_of(trajectory.ee[hi], e), u);
+}
+
+PoseError pose_error(const Eigen::Isometry3d& X_ref, const Eigen::Isometry3d& X_meas) {
+  PoseError err;
+  err.position_m = (X_meas.translation() - X_ref.translation()).norm();
+  err.rotation_rad = math::rotation_angle_rad(X_ref.linear().transpose() * X_meas.linear());
+  return err;
+}
+
+ErrorSeries errors_against(const Trajectory& reference, const Trajectory& measured) {
+  ErrorSeries out;
+  if (reference.empty()) return out;
+  for (std::size_t i = 0; i < measured.t_s.size(); ++i) {
+    const double t_s = measured.t_s[i];
+    if (t_s < reference.t_s.front() || t_s > reference.t_s.back()) continue;
+    out.t_s.push_back(t_s);
+    for (int e = 0; e < kEffectors; ++e) {
+      const auto eff = static_cast<Effector>(e);
+      out.per_effector[e].push_back(pose_error(pose_at(reference, eff, t_s), pose_of(measured.ee[i], eff)));
+    }
+  }
+  return out;
+}
+
+Trajectory demonstration_on_robot(const std::vector<math::EeSample>& demo_frames, double demo_fps,
+                                  const math::EeSample& anchor, double anchor_t_s) {
+  Trajectory out;
+  if (demo_frames.empty() || demo_fps <= 0.0) return out;
+  const math::EeSample& first = demo_frames.front();
+  const Eigen::Isometry3d T_left = anchor.X_WL * first.X_WL.inverse();
+  const Eigen::Isometry3d T_right = anchor.X_WR * first.X_WR.inverse();
+  const Eigen::Isometry3d T_head = anchor.X_WH * first.X_WH.inverse();
+  for (std::size_t i = 0; i < demo_frames.size(); ++i) {
+    math::EeSample s = demo_frames[i];
+    s.X_WL = T_left * s.X_WL;
+    s.X_WR = T_right * s.X_WR;
+    s.X_WH = T_head * s.X_WH;
+    out.t_s.push_back(anchor_t_s + static_cast<double>(i) / demo_fps);
+    out.ee.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace egomi::episode
