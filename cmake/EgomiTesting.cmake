@@ -5,12 +5,12 @@ find_package(benchmark REQUIRED)
 include(GoogleTest)
 
 # egomi_add_test(NAME n SOURCES s... LIBS l... [LABEL unit|integration|bench] [TIMEOUT s]
-#                [LOCK name])
+#                [LOCK name] [SERIAL])
 # One label per test: gtest discovery cannot carry a list-valued property.
 # LOCK serialises tests that share a host resource (tests using DDS lock "dev_shm", as they
-# account for what they leave in /dev/shm).
+# account for what they leave in /dev/shm). SERIAL runs the test alone (RUN_SERIAL).
 function(egomi_add_test)
-  cmake_parse_arguments(T "" "NAME;TIMEOUT;LOCK;LABEL" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "SERIAL" "NAME;TIMEOUT;LOCK;LABEL" "SOURCES;LIBS" ${ARGN})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)
   endif()
@@ -25,6 +25,9 @@ function(egomi_add_test)
   set(props LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT})
   if(T_LOCK)
     list(APPEND props RESOURCE_LOCK ${T_LOCK})
+  endif()
+  if(T_SERIAL)  # heavy: nothing else runs beside it (the whole simulated robot, say)
+    list(APPEND props RUN_SERIAL TRUE)
   endif()
   # Typed tests keep gtest's index names (no custom name generator): CMake's discovery only
   # recognises "Suite/N" and prints the type instead.
