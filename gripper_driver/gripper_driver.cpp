@@ -113,6 +113,17 @@ bool GripperDriver::step() {
   return transact(phase_);
 }
 
+bool GripperDriver::write_command(const CommandRegisters& command) {
+  const Registers r = command.to_registers();
+  uint16_t regs[kRegisterCount] = {};
+  if (on_bus_outcome(master_.write_and_read_registers(kCommandAddress, kRegisterCount, r.data(), kStatusAddress,
+                                                      kRegisterCount, regs))) {
+    written_ = command;
+    accept_status(regs, kRegisterCount);
+  }
+  return true;
+}
+
 bool GripperDriver::on_bus_outcome(BusOutcome outcome) {
   const int64_t now = monotonic_ns();
   if (outcome == BusOutcome::kOk) {
@@ -270,14 +281,7 @@ bool GripperDriver::transact(Phase phase) {
         if (written_ && written_->rGTO) {
           CommandRegisters stop = *written_;
           stop.rGTO = false;
-          const Registers r = stop.to_registers();
-          uint16_t regs[kRegisterCount] = {};
-          if (on_bus_outcome(master_.write_and_read_registers(kCommandAddress, kRegisterCount, r.data(),
-                                                              kStatusAddress, kRegisterCount, regs))) {
-            written_ = stop;
-            accept_status(regs, kRegisterCount);
-          }
-          return true;
+          return write_command(stop);
         }
         return poll_status(kRegisterCount);
       }
@@ -285,16 +289,7 @@ bool GripperDriver::transact(Phase phase) {
         const CommandRegisters c = CommandRegisters::go_to(
             reading_.calibration.position_raw(command->closure),
             Calibration::speed_raw(command->speed), Calibration::force_raw(command->force));
-        if (!written_ || !(*written_ == c)) {
-          const Registers r = c.to_registers();
-          uint16_t regs[kRegisterCount] = {};
-          if (on_bus_outcome(master_.write_and_read_registers(kCommandAddress, kRegisterCount, r.data(),
-                                                              kStatusAddress, kRegisterCount, regs))) {
-            written_ = c;
-            accept_status(regs, kRegisterCount);
-          }
-          return true;
-        }
+        if (!written_ || !(*written_ == c)) return write_command(c);
       }
       return poll_status(kRegisterCount);
     }

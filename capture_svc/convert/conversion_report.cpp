@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "capture_svc/convert/file_util.hpp"
+#include "services/core/xml_escape.hpp"
 
 namespace egomi::convert {
 using nlohmann::json;
@@ -22,20 +23,6 @@ const char* kind_name(OutcomeKind k) {
     case OutcomeKind::kFailed: return "failed";
   }
   return "failed";
-}
-
-std::string escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
-    }
-  }
-  return o;
 }
 
 std::string num(double v, int precision = 3) {
@@ -76,15 +63,15 @@ std::string svg_plot(const std::string& title, const std::string& x_label, const
   if (equal_axes) sx = sy = std::min(sx, sy);
   std::ostringstream o;
   o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H << "' class='plot'>";
-  o << "<text x='" << L << "' y='14' class='title'>" << escape(title) << "</text>";
+  o << "<text x='" << L << "' y='14' class='title'>" << xml_escape(title) << "</text>";
   o << "<rect x='" << L << "' y='" << T << "' width='" << W - L - R << "' height='" << H - T - B
     << "' fill='none' stroke='#999'/>";
   o << "<text x='" << L << "' y='" << H - 20 << "'>" << num(x0, 2) << "</text>";
   o << "<text x='" << W - R - 30 << "' y='" << H - 20 << "'>" << num(x0 + (W - L - R) / sx, 2) << "</text>";
-  o << "<text x='" << (W + L) / 2 - 20 << "' y='" << H - 6 << "'>" << escape(x_label) << "</text>";
+  o << "<text x='" << (W + L) / 2 - 20 << "' y='" << H - 6 << "'>" << xml_escape(x_label) << "</text>";
   o << "<text x='2' y='" << H - B << "'>" << num(y0, 2) << "</text>";
   o << "<text x='2' y='" << T + 10 << "'>" << num(y0 + (H - T - B) / sy, 2) << "</text>";
-  o << "<text x='2' y='" << (H - B + T) / 2 << "'>" << escape(y_label) << "</text>";
+  o << "<text x='2' y='" << (H - B + T) / 2 << "'>" << xml_escape(y_label) << "</text>";
   int legend = 0;
   for (const Series& s : series) {
     o << "<polyline fill='none' stroke='" << s.colour << "' stroke-width='1.5' points='";
@@ -95,7 +82,7 @@ std::string svg_plot(const std::string& title, const std::string& x_label, const
         << "' r='3' fill='" << s.colour << "'/>";
     }
     o << "<text x='" << W - R - 80 << "' y='" << T + 14 + 12 * legend++ << "' fill='" << s.colour << "'>"
-      << escape(s.name) << "</text>";
+      << xml_escape(s.name) << "</text>";
   }
   o << "</svg>";
   return o.str();
@@ -218,8 +205,8 @@ std::string report_html(const json& report, const std::string& dataset) {
        "td,th{border:1px solid #ccc;padding:3px 8px;text-align:left;font-size:13px}"
        ".plot text{font-size:11px;font-family:sans-serif}.plot .title{font-weight:bold}"
        ".ep{margin:1em 0;padding-top:0.5em;border-top:1px solid #ddd}.bad{color:#b00}</style></head><body>";
-  o << "<h1>Conversion report</h1><p>" << escape(report["raw_dir"].get<std::string>()) << " &rarr; "
-    << escape(report["dataset"].get<std::string>()) << " (shard " << escape(report["shard"].get<std::string>())
+  o << "<h1>Conversion report</h1><p>" << xml_escape(report["raw_dir"].get<std::string>()) << " &rarr; "
+    << xml_escape(report["dataset"].get<std::string>()) << " (shard " << xml_escape(report["shard"].get<std::string>())
     << ")</p><table>";
   for (const char* k : {"discovered", "in_shard", "converted", "resumed", "rejected", "failed", "dataset_episodes",
                         "dataset_frames", "x_real_time"}) {
@@ -232,10 +219,10 @@ std::string report_html(const json& report, const std::string& dataset) {
     o << "<table><tr><th>episode</th><th>code</th><th>where</th><th>value</th><th>limit</th><th>message</th></tr>";
     for (const json& e : report["rejected"]) {
       for (const json& r : e["reasons"]) {
-        o << "<tr><td>" << escape(e["raw_episode"].get<std::string>()) << "</td><td class='bad'>"
-          << escape(r["code"].get<std::string>()) << "</td><td>" << escape(r["where"].get<std::string>()) << "</td><td>"
-          << short_number(r["value"]) << " " << escape(r["unit"].get<std::string>()) << "</td><td>"
-          << short_number(r["limit"]) << "</td><td>" << escape(r["message"].get<std::string>())
+        o << "<tr><td>" << xml_escape(e["raw_episode"].get<std::string>()) << "</td><td class='bad'>"
+          << xml_escape(r["code"].get<std::string>()) << "</td><td>" << xml_escape(r["where"].get<std::string>()) << "</td><td>"
+          << short_number(r["value"]) << " " << xml_escape(r["unit"].get<std::string>()) << "</td><td>"
+          << short_number(r["limit"]) << "</td><td>" << xml_escape(r["message"].get<std::string>())
           << "</td></tr>";
       }
     }
@@ -244,20 +231,20 @@ std::string report_html(const json& report, const std::string& dataset) {
   if (!report["failed"].empty()) {
     o << "<h2>Failed (could not be written)</h2><ul>";
     for (const json& e : report["failed"]) {
-      o << "<li>" << escape(e["raw_episode"].get<std::string>()) << ": " << escape(e["error"].get<std::string>()) << "</li>";
+      o << "<li>" << xml_escape(e["raw_episode"].get<std::string>()) << ": " << xml_escape(e["error"].get<std::string>()) << "</li>";
     }
     o << "</ul>";
   }
   o << "<h2>Converted episodes</h2>";
   for (const json& e : report["episodes"]) {
     const std::string name = e["raw_episode"];
-    o << "<div class='ep'><h3>" << escape(name) << "</h3><p>" << e["frames"].dump() << " frames, "
+    o << "<div class='ep'><h3>" << xml_escape(name) << "</h3><p>" << e["frames"].dump() << " frames, "
       << num(e["duration_s"].get<double>(), 2) << " s";
     if (auto staged = read_json_file(staged_episode_dir(dataset, name) + "/episode.json")) {
-      o << ", task &ldquo;" << escape(staged->value("task", std::string())) << "&rdquo;, alignment yaw "
+      o << ", task &ldquo;" << xml_escape(staged->value("task", std::string())) << "&rdquo;, alignment yaw "
         << num((*staged)["alignment"]["yaw_rad"].get<double>(), 3) << " rad; cameras:";
       for (const json& c : (*staged)["cameras"]) {
-        o << " " << escape(c["name"].get<std::string>()) << " (" << (c["remuxed"].get<bool>() ? "remuxed" : "encoded")
+        o << " " << xml_escape(c["name"].get<std::string>()) << " (" << (c["remuxed"].get<bool>() ? "remuxed" : "encoded")
           << ", max offset " << num(c["max_offset_s"].get<double>() * 1000.0, 1) << " ms)";
       }
       o << "</p>" << episode_plots(*staged);

@@ -3,7 +3,7 @@
 add_library(egomi_episode STATIC seq_tracker.cpp tracking.cpp episode_summary.cpp summary_text.cpp svg_plot.cpp
   html_report.cpp)
 target_include_directories(egomi_episode PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(egomi_episode PUBLIC egomi_math nlohmann_json::nlohmann_json spdlog::spdlog)
+target_link_libraries(egomi_episode PUBLIC egomi_math egomi_core nlohmann_json::nlohmann_json spdlog::spdlog)
 egomi_warnings(egomi_episode)
 
 add_executable(egomi_episode_monitor monitor_main.cpp)

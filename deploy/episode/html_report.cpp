@@ -7,6 +7,7 @@
 
 #include "deploy/episode/summary_text.hpp"
 #include "deploy/episode/svg_plot.hpp"
+#include "services/core/xml_escape.hpp"
 #include "services/math/se3.hpp"
 
 namespace egomi::episode {
@@ -15,17 +16,6 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c"};
-
-std::string escape(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
-  }
-  return out;
-}
 
 std::string error_plot(const ErrorSeries& series, bool rotation, const std::string& title, double limit) {
   std::vector<PlotSeries> lines;
@@ -80,7 +70,7 @@ std::string html_report(const Summary& s, const Thresholds& th, const std::strin
       "table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:3px 8px;text-align:left}}"
       ".ok{{color:#2ca02c;font-weight:bold}}.fail{{color:#d62728;font-weight:bold}}"
       "pre{{background:#f6f6f6;padding:10px;overflow-x:auto}}</style></head><body><h1>{0}</h1>",
-      escape(title));
+      xml_escape(title));
   html += fmt::format("<p class=\"{}\">{}</p>", s.passed ? "ok" : "fail",
                       s.passed ? "PASS: every threshold met" : "FAIL: some thresholds not met");
   html += "<h2>Checks</h2><table><tr><th></th><th>check</th><th>value</th><th>limit</th></tr>";
@@ -89,7 +79,7 @@ std::string html_report(const Summary& s, const Thresholds& th, const std::strin
     const double scale = angle ? kRadToDeg : (length ? 1e3 : 1.0);
     const char* unit = angle ? " deg" : (length ? " mm" : (c.unit == "ms" ? " ms" : ""));
     html += fmt::format("<tr><td class=\"{}\">{}</td><td>{}</td><td>{}</td><td>{} {:.4g}{}</td></tr>",
-                        c.passed ? "ok" : "fail", c.passed ? "ok" : "FAIL", escape(c.name),
+                        c.passed ? "ok" : "fail", c.passed ? "ok" : "FAIL", xml_escape(c.name),
                         std::isfinite(c.value) ? fmt::format("{:.4g}{}", c.value * scale, unit) : "not measured",
                         c.at_most ? "&le;" : "&ge;", c.limit * scale, unit);
   }
@@ -115,7 +105,7 @@ std::string html_report(const Summary& s, const Thresholds& th, const std::strin
   }
   html += svg_line_plot({{"target/ee interval at the IK", s.control_interval_t_s, s.control_interval_series_ms, "#1f77b4"}},
                         PlotOptions{"control interval", "episode time (s)", "ms"});
-  html += "<h2>Summary</h2><pre>" + escape(summary_text(s)) + "</pre></body></html>\n";
+  html += "<h2>Summary</h2><pre>" + xml_escape(summary_text(s)) + "</pre></body></html>\n";
   return html;
 }
 

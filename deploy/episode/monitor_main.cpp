@@ -21,28 +21,19 @@
 #include "deploy/episode/summary_text.hpp"
 #include "policy_gateway/episode.hpp"
 #include "services/core/clock.hpp"
+#include "services/dds/lifecycle_name.hpp"
 #include "services/dds/service_main.hpp"
 #include "services/dds/topics.hpp"
 
 namespace {
+
+using egomi::dds::lifecycle_name;
 
 namespace msg = egomi::msg;
 namespace topics = egomi::dds::topics;
 namespace ep = egomi::episode;
 using egomi::config::Range;
 using egomi::dds::QosProfile;
-
-const char* lifecycle_name(msg::LifecycleState s) {
-  switch (s) {
-    case msg::LIFECYCLE_UNCONFIGURED: return "UNCONFIGURED";
-    case msg::LIFECYCLE_CONFIGURED: return "CONFIGURED";
-    case msg::LIFECYCLE_INACTIVE: return "INACTIVE";
-    case msg::LIFECYCLE_ACTIVE: return "ACTIVE";
-    case msg::LIFECYCLE_ERROR: return "ERROR";
-    case msg::LIFECYCLE_FINALIZED: return "FINALIZED";
-  }
-  return "?";
-}
 
 egomi::math::EeSample decode(const std::array<double, 29>& ee, msg::Rot6dLayout layout) {
   egomi::math::EeVector v;
@@ -57,8 +48,8 @@ ep::HealthReport to_report(const msg::Health& h) {
   r.pid = h.pid();
   r.state = lifecycle_name(h.state());
   for (const auto& l : h.loops()) {
-    r.loops[l.name().to_string()] = ep::LoopReport{l.rate_hz(), l.target_rate_hz(), l.latency_p50_ms(),
-                                                   l.latency_p99_ms(), l.latency_max_ms(), l.iterations(), l.overruns()};
+    r.loops[l.name().to_string()] = ep::LoopReport{l.name().to_string(), l.rate_hz(), l.target_rate_hz(), l.latency_p50_ms(),
+                                                   l.latency_p99_ms(), l.latency_max_ms(), l.iterations(), l.overruns(), 0};
   }
   for (const auto& e : h.errors()) r.errors[e.reason().to_string()] = e.count();
   r.message = h.message().to_string();

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "services/core/loop_monitor.hpp"
 #include "services/math/ee_vector.hpp"
 
 namespace egomi::episode {
@@ -26,16 +27,9 @@ struct StateSample {
   math::EeSample ee;
 };
 
-// One loop of one health report.
-struct LoopReport {
-  double rate_hz = 0.0;
-  double target_rate_hz = 0.0;
-  double latency_p50_ms = 0.0;
-  double latency_p99_ms = 0.0;
-  double latency_max_ms = 0.0;
-  uint64_t iterations = 0;
-  uint64_t overruns = 0;
-};
+// One loop of one health report: the fields of LoopStats (idl/Health.idl) as services/core
+// keeps them.
+using LoopReport = LoopSnapshot;
 
 // One health report of one service.
 struct HealthReport {

@@ -7,23 +7,11 @@
 
 #include <fmt/format.h>
 
+#include "services/core/xml_escape.hpp"
+
 namespace egomi::episode {
 
 namespace {
-
-std::string escape(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 // A "nice" tick step covering span in about `count` steps.
 double tick_step(double span, int count) {
@@ -61,7 +49,7 @@ std::string svg_line_plot(const std::vector<PlotSeries>& series, const PlotOptio
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" "
       "font-size=\"11\"><rect width=\"100%\" height=\"100%\" fill=\"white\"/>"
       "<text x=\"{}\" y=\"16\" font-size=\"13\" font-weight=\"bold\">{}</text>",
-      o.width_px, o.height_px, left, escape(o.title));
+      o.width_px, o.height_px, left, xml_escape(o.title));
   if (!std::isfinite(x0)) {
     return svg + fmt::format("<text x=\"{}\" y=\"{}\">no data</text></svg>", left + w / 2 - 20, top + h / 2);
   }
@@ -88,9 +76,9 @@ std::string svg_line_plot(const std::vector<PlotSeries>& series, const PlotOptio
   }
   svg += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#888\"/>", left, top, w, h);
   svg += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>", left + w / 2, o.height_px - 6,
-                     escape(o.x_label));
+                     xml_escape(o.x_label));
   svg += fmt::format("<text transform=\"translate(14,{}) rotate(-90)\" text-anchor=\"middle\">{}</text>",
-                     top + h / 2, escape(o.y_label));
+                     top + h / 2, xml_escape(o.y_label));
   if (o.show_limit && std::isfinite(o.limit_y)) {
     svg += fmt::format("<line x1=\"{}\" x2=\"{}\" y1=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#d62728\" stroke-dasharray=\"6,3\"/>",
                        left, left + w, py(o.limit_y), py(o.limit_y));
@@ -107,7 +95,7 @@ std::string svg_line_plot(const std::vector<PlotSeries>& series, const PlotOptio
     svg += fmt::format("<line x1=\"{}\" x2=\"{}\" y1=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"2\"{}/>"
                        "<text x=\"{}\" y=\"{}\">{}</text>",
                        legend_x, legend_x + 18, top + 10, top + 10, s.colour, s.dashed ? " stroke-dasharray=\"5,3\"" : "",
-                       legend_x + 22, top + 14, escape(s.name));
+                       legend_x + 22, top + 14, xml_escape(s.name));
     legend_x += 30 + static_cast<int>(s.name.size()) * 6;
   }
   return svg + "</svg>";

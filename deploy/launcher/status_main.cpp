@@ -12,25 +12,16 @@
 
 #include "deploy/launcher/status_table.hpp"
 #include "services/core/clock.hpp"
+#include "services/dds/lifecycle_name.hpp"
 #include "services/dds/service_main.hpp"
 #include "services/dds/topics.hpp"
 
 namespace {
 
+using egomi::dds::lifecycle_name;
+
 namespace msg = egomi::msg;
 using egomi::launch::HealthRecord;
-
-const char* lifecycle_name(msg::LifecycleState s) {
-  switch (s) {
-    case msg::LIFECYCLE_UNCONFIGURED: return "UNCONFIGURED";
-    case msg::LIFECYCLE_CONFIGURED: return "CONFIGURED";
-    case msg::LIFECYCLE_INACTIVE: return "INACTIVE";
-    case msg::LIFECYCLE_ACTIVE: return "ACTIVE";
-    case msg::LIFECYCLE_ERROR: return "ERROR";
-    case msg::LIFECYCLE_FINALIZED: return "FINALIZED";
-  }
-  return "?";
-}
 
 HealthRecord to_record(const msg::Health& h) {
   HealthRecord r;

@@ -14,6 +14,7 @@ namespace egomi::can::dm {
 struct MotorPhysics {
   double inertia_kg_m2 = 0.0;             // 0: 0.002 kg·m² per N·m of the model's TMAX
   double friction_Nm_s_per_rad = 0.05;    // viscous friction
+  double coulomb_friction_Nm = 0.05;      // dry friction; a joint at rest needs more torque to move
   double damping_kd_Nm_s_per_rad = 1.0;   // what the motor applies itself in damping
   double step_s = 100e-6;                 // fixed integration step (shortened if unstable)
   double ambient_C = 25.0;

@@ -83,6 +83,8 @@ class MotorSimService final : public egomi::dds::Service {
     defaults.timeout_register = s.get<uint32_t>("timeout_register", timeout_register_);
     defaults.physics.friction_Nm_s_per_rad =
         s.get<double>("friction_Nm_s_per_rad", defaults.physics.friction_Nm_s_per_rad, Range::non_negative());
+    defaults.physics.coulomb_friction_Nm =
+        s.get<double>("coulomb_friction_Nm", defaults.physics.coulomb_friction_Nm, Range::non_negative());
     defaults.physics.damping_kd_Nm_s_per_rad =
         s.get<double>("damping_kd_Nm_s_per_rad", defaults.physics.damping_kd_Nm_s_per_rad, Range::non_negative());
     defaults.physics.inertia_kg_m2 = s.get<double>("inertia_kg_m2", 0.0, Range::non_negative());

@@ -233,9 +233,24 @@ double SimulatedMotor::torque_now() const {
 void SimulatedMotor::step(double dt_s) {
   const MotorPhysics& ph = config_.physics;
   const double tau = torque_now();
-  const double accel = (tau - ph.friction_Nm_s_per_rad * velocity_rad_s_) / inertia_kg_m2_;
-  velocity_rad_s_ += accel * dt_s;
+  // Viscous friction, plus Coulomb friction with stiction: a joint at rest stays at rest
+  // while the torque does not exceed it (the protocol's 12-bit torque cannot encode 0 N·m
+  // exactly, and without stiction a damped joint crept by that residue into its limits).
+  const double driving = tau - ph.friction_Nm_s_per_rad * velocity_rad_s_;
+  if (velocity_rad_s_ == 0.0 && std::abs(driving) <= ph.coulomb_friction_Nm) {
+    return update_temperatures(tau, dt_s);
+  }
+  const double direction = velocity_rad_s_ != 0.0 ? (velocity_rad_s_ > 0.0 ? 1.0 : -1.0) : (driving > 0.0 ? 1.0 : -1.0);
+  const double accel = (driving - direction * ph.coulomb_friction_Nm) / inertia_kg_m2_;
+  const double v_next = velocity_rad_s_ + accel * dt_s;
+  // Friction stops the joint; it never reverses it within a step.
+  velocity_rad_s_ = (v_next > 0.0) != (direction > 0.0) && std::abs(driving) <= ph.coulomb_friction_Nm ? 0.0 : v_next;
   position_rad_ += velocity_rad_s_ * dt_s;
+  update_temperatures(tau, dt_s);
+}
+
+void SimulatedMotor::update_temperatures(double tau, double dt_s) {
+  const MotorPhysics& ph = config_.physics;
   const double abs_tau = std::abs(tau);
   temp_mosfet_C_ += (ph.ambient_C + ph.mosfet_C_per_Nm * abs_tau - temp_mosfet_C_) * dt_s / ph.mosfet_time_constant_s;
   temp_rotor_C_ += (ph.ambient_C + ph.rotor_C_per_Nm * abs_tau - temp_rotor_C_) * dt_s / ph.rotor_time_constant_s;

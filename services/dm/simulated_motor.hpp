@@ -74,6 +74,7 @@ class SimulatedMotor {
   Payload feedback() const;
 
  private:
+  void update_temperatures(double tau_Nm, double dt_s);
   MotorReply on_special(Special special, int64_t now_ns);
   std::optional<MotorReply> on_register(const RegisterMessage& request, const CanFrame& frame);
   bool write_register(uint8_t rid, uint32_t raw);

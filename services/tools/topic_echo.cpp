@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "services/core/clock.hpp"
+#include "services/dds/lifecycle_name.hpp"
 #include "services/dds/service_main.hpp"
 #include "services/dds/topics.hpp"
 #include "services/math/ee_vector.hpp"
@@ -18,21 +19,11 @@
 
 namespace {
 
+using egomi::dds::lifecycle_name;
+
 namespace msg = egomi::msg;
 namespace topics = egomi::dds::topics;
 using egomi::dds::QosProfile;
-
-const char* lifecycle_name(msg::LifecycleState s) {
-  switch (s) {
-    case msg::LIFECYCLE_UNCONFIGURED: return "UNCONFIGURED";
-    case msg::LIFECYCLE_CONFIGURED: return "CONFIGURED";
-    case msg::LIFECYCLE_INACTIVE: return "INACTIVE";
-    case msg::LIFECYCLE_ACTIVE: return "ACTIVE";
-    case msg::LIFECYCLE_ERROR: return "ERROR";
-    case msg::LIFECYCLE_FINALIZED: return "FINALIZED";
-  }
-  return "?";
-}
 
 double age_ms(int64_t stamp_ns) { return static_cast<double>(egomi::realtime_ns() - stamp_ns) * 1e-6; }
 

@@ -2,16 +2,11 @@
 # accounting lock, bounded waits, reading LOG_DIR/launch.json, and cleanup of every process the
 # launcher started (also when a check fails).
 
-# A DDS domain id no other test holds: the flock scheme of tests/support (DomainLease).
-lease_domain() {
-  local id
-  for id in $(seq 100 200); do
-    exec {lease_fd}>"/tmp/egomi-dds-domain-$id.lock"
-    if flock -n "$lease_fd"; then DOMAIN=$id; return 0; fi
-    exec {lease_fd}>&-
-  done
-  echo "no free DDS domain id in [100, 200]"; exit 1
-}
+# shellcheck source=../../support/shell_helpers.bash
+source "$(dirname "${BASH_SOURCE[0]}")/../../support/shell_helpers.bash"
+
+# A DDS domain id no other test holds (DomainLease's flock scheme), in DOMAIN.
+lease_domain() { egomi_lease_domain DOMAIN || { echo "no free DDS domain id in [100, 200]"; exit 1; }; }
 
 # The host-wide /dev/shm accounting lock (tests/support/dds_harness.hpp).
 lock_dev_shm() { exec {shm_fd}>/tmp/egomi-dev-shm.lock; flock "$shm_fd"; }

@@ -6,6 +6,9 @@
 # here is removed by mh_cleanup, which the tests run from an EXIT trap.
 # Needs root, ip (iproute2), nft (nftables), unshare and nsenter (util-linux).
 
+# shellcheck source=../../support/shell_helpers.bash
+source "$(dirname "${BASH_SOURCE[0]}")/../../support/shell_helpers.bash"
+
 MH_HOSTS=(robot gpu rig)
 declare -A MH_ADDR=([robot]=10.77.0.1 [gpu]=10.77.0.2 [rig]=10.77.0.3)
 declare -A MH_HOLDER=()    # host -> pid of the process that holds its mount namespace
@@ -29,24 +32,12 @@ mh_require() {
 
 # The DDS domain id: the first free one of the test range, held (flock) until the test exits,
 # like DomainLease in tests/support/dds_harness.hpp.
-mh_lease_domain() {
-  local id fd
-  for id in $(seq 100 200); do
-    exec {fd}>"/tmp/egomi-dds-domain-$id.lock"
-    if flock -n "$fd"; then MH_DOMAIN=$id; return 0; fi
-    exec {fd}>&-
-  done
-  echo "FAILED: no free DDS domain id in 100..200"; exit 1
-}
+mh_lease_domain() { egomi_lease_domain MH_DOMAIN || { echo "FAILED: no free DDS domain id in 100..200"; exit 1; }; }
 
 # mh_wait TIMEOUT_S WHAT CMD...: poll CMD every 0.2 s until it succeeds; fail after TIMEOUT_S.
 mh_wait() {
   local timeout_s=$1 what=$2; shift 2
-  local deadline=$((SECONDS + timeout_s))
-  until "$@" >/dev/null 2>&1; do
-    ((SECONDS < deadline)) || fail "timed out after ${timeout_s} s waiting for: $what"
-    sleep 0.2
-  done
+  egomi_wait_for "$timeout_s" "$@" || fail "timed out after ${timeout_s} s waiting for: $what"
 }
 
 # mh_never TIME_S WHAT CMD...: CMD must keep failing for TIME_S (a bounded negative check).

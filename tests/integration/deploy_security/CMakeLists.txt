@@ -16,4 +16,6 @@ foreach(t init dds wss)
     COMMAND ${egomi_security_dir}/${script} $<TARGET_FILE_DIR:egomi_topic> ${PROJECT_SOURCE_DIR})
   set_tests_properties(deploy_security_${t} PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77)
 endforeach()
+# The DDS case runs a dozen processes with encryption on every packet: alone on the machine.
+set_tests_properties(deploy_security_dds PROPERTIES RUN_SERIAL TRUE)
 # No RESOURCE_LOCK dev_shm: every process runs with a private /dev/shm (nothing in the host's).

@@ -111,7 +111,7 @@ frames() { sec_count "$1" '^\[camera/head\] seq='; }
 frames_at_least() { (($(frames "$1") >= $2)); }
 arm_health_has() { grep -E "^\[health\] arm_driver@.*$1" "$SEC_WORK/robot_echo.log" >/dev/null 2>&1; }
 sec_wait_for 90 "the authorised reader on gpu receives 5 camera/head frames" frames_at_least gpu_camera.log 5
-sec_wait_for 30 "arm_driver health on robot" arm_health_has ' ACTIVE '
+sec_wait_for 60 "arm_driver health on robot" arm_health_has ' ACTIVE '
 sec_wait_for 30 "joint states of the left arm" grep -q '^\[joints/arm_left/state\] seq=' "$SEC_WORK/robot_echo.log"
 sec_wait_for 30 "the control: plain DDS from rig reaches the intruder host" \
   grep -q '^intact 20$' "$SEC_WORK/plain_control_check.log"

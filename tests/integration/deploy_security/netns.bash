@@ -4,6 +4,9 @@
 # started in them and everything torn down by sec_cleanup (call it from an EXIT trap).
 # Nothing here touches the host's interfaces or its /dev/shm.
 
+# shellcheck source=../../support/shell_helpers.bash
+source "$(dirname "${BASH_SOURCE[0]}")/../../support/shell_helpers.bash"
+
 SEC_TAG="es$$"          # unique per run: namespace names
 SEC_BRIDGE_NS=""
 declare -a SEC_NETNS=() SEC_PIDS=()
@@ -25,11 +28,7 @@ sec_skip() { echo "SKIPPED: $*"; exit 77; }
 sec_wait_for() {
   local timeout_s=$1 what=$2
   shift 2
-  local deadline=$((SECONDS + timeout_s))
-  until "$@" >/dev/null 2>&1; do
-    ((SECONDS < deadline)) || sec_fail "timed out after ${timeout_s} s waiting for: $what"
-    sleep 0.2
-  done
+  egomi_wait_for "$timeout_s" "$@" || sec_fail "timed out after ${timeout_s} s waiting for: $what"
 }
 
 sec_require_tools() {
@@ -41,15 +40,7 @@ sec_require_tools() {
 }
 
 # A DDS domain id no other test holds: the same flock files as tests/support DomainLease.
-sec_lease_domain() {
-  local id
-  for id in $(seq 100 200); do
-    exec {SEC_DOMAIN_FD}>"/tmp/egomi-dds-domain-$id.lock"
-    if flock -n "$SEC_DOMAIN_FD"; then SEC_DOMAIN=$id; return 0; fi
-    exec {SEC_DOMAIN_FD}>&-
-  done
-  sec_fail "no free DDS domain id in [100, 200]"
-}
+sec_lease_domain() { egomi_lease_domain SEC_DOMAIN || sec_fail "no free DDS domain id in [100, 200]"; }
 
 # The switch: a namespace holding only a bridge.
 sec_bridge() {

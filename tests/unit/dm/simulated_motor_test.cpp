@@ -91,6 +91,23 @@ TEST(DmSimulatedMotor, DampingWhenKpIsZero) {
   EXPECT_GT(damped.position_rad, 0.3);
 }
 
+TEST(DmSimulatedMotor, ADampedJointDoesNotCreepOnTheTorqueFieldsRoundingResidue) {
+  // 0 N·m has no exact 12-bit code: the driver's damping frame carries a few hundredths of a
+  // N·m. Dry friction holds the joint, as on a real arm; without it the joint crept into its
+  // limits within seconds.
+  SimulatedMotor m(dm4310());
+  int64_t t = 0;
+  m.handle(special_frame(1, Special::kEnable), t);
+  MitCommand residue = damping_command(1.0);
+  residue.torque_Nm = 0.02;
+  const Feedback start = drive(m, residue, t, 100 * kMs);
+  const Feedback later = drive(m, residue, t, 10'000 * kMs);
+  EXPECT_NEAR(later.position_rad, start.position_rad, 1e-3);
+  // A torque above the dry friction still moves it.
+  residue.torque_Nm = 0.5;
+  EXPECT_GT(drive(m, residue, t, 500 * kMs).position_rad, start.position_rad + 0.05);
+}
+
 TEST(DmSimulatedMotor, RegisterReadWriteEcho) {
   SimulatedMotor m(dm4310());
   // Read PMAX: echo of D0-D3 and 12.5f = 0x41480000.

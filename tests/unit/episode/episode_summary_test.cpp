@@ -62,15 +62,15 @@ ep::RunLog run_following(const ep::Demonstration& demo, std::size_t phase_frames
     r.receive_mono_ns = t0_mono + (i - 1) * kSecond;
     r.pid = 42;
     r.state = "ACTIVE";
-    r.loops["body_solver"] = ep::LoopReport{25, 25, 1, 2, 3, static_cast<uint64_t>(i) * 25, 0};
-    r.loops["head_solver"] = ep::LoopReport{25, 25, 1, 2, 3, static_cast<uint64_t>(i) * 25, 0};
+    r.loops["body_solver"] = ep::LoopReport{"", 25, 25, 1, 2, 3, static_cast<uint64_t>(i) * 25, 0, 0};
+    r.loops["head_solver"] = ep::LoopReport{"", 25, 25, 1, 2, 3, static_cast<uint64_t>(i) * 25, 0, 0};
     r.errors["body_saturated"] = saturated * static_cast<uint64_t>(i) / 10;
     log.health["ik_svc"].push_back(r);
     ep::HealthReport g;
     g.receive_mono_ns = r.receive_mono_ns;
     g.pid = 43;
     g.state = "ACTIVE";
-    g.loops["inference"] = ep::LoopReport{20, 0, 40.0 + i, 60.0 + i, 70, static_cast<uint64_t>(i) * 20, 0};
+    g.loops["inference"] = ep::LoopReport{"", 20, 0, 40.0 + i, 60.0 + i, 70, static_cast<uint64_t>(i) * 20, 0, 0};
     log.health["policy_gateway"].push_back(g);
   }
   return log;
