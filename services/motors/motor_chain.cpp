@@ -283,6 +283,10 @@ void MotorChain::run() {
           state_.lifecycle = ChainLifecycle::kActive;
           armed_after_mono_ns_ = monotonic_ns();
           tracking_ = false;
+          // The motors' own TIMEOUT runs from their enable: the first damping frames go out
+          // now, not after the logging and publishing below (a slow host took longer than
+          // the 50 ms and the first motor enabled reported lost communication).
+          cycle(monotonic_ns());
           spdlog::info("{}: enabled, damping until the first command", config_.group);
         } else {
           state_.lifecycle = ChainLifecycle::kConfigured;
