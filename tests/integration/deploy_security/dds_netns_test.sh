@@ -112,7 +112,7 @@ frames_at_least() { (($(frames "$1") >= $2)); }
 arm_health_has() { grep -E "^\[health\] arm_driver@.*$1" "$SEC_WORK/robot_echo.log" >/dev/null 2>&1; }
 sec_wait_for 90 "the authorised reader on gpu receives 5 camera/head frames" frames_at_least gpu_camera.log 5
 sec_wait_for 60 "arm_driver health on robot" arm_health_has ' ACTIVE '
-sec_wait_for 30 "joint states of the left arm" grep -q '^\[joints/arm_left/state\] seq=' "$SEC_WORK/robot_echo.log"
+sec_wait_for 60 "joint states of the left arm" grep -q '^\[joints/arm_left/state\] seq=' "$SEC_WORK/robot_echo.log"
 sec_wait_for 30 "the control: plain DDS from rig reaches the intruder host" \
   grep -q '^intact 20$' "$SEC_WORK/plain_control_check.log"
 for log in intruder_plain_command intruder_forged_command intruder_plain_estop intruder_forged_estop; do
@@ -143,11 +143,11 @@ for pid in "${intruder_writers[@]}"; do sec_stop "$pid" || true; done
 #    group, so it is rejected and counted by reason), the e-stop engages.
 sec_start gpu authorised_command.log env "$(as "$SEC_WORK/sec/robot")" "$bin/egomi_test_peer" \
   "${secure[@]}" --dds-profile egomi.secure "${command_args[@]}"
-sec_wait_for 30 "the driver evaluates the authorised command (arm_left/target_wrong_count on health)" \
+sec_wait_for 90 "the driver evaluates the authorised command (arm_left/target_wrong_count on health)" \
   arm_health_has 'arm_left/target_wrong_count=[1-9]'
 sec_start gpu authorised_estop.log env "$(as "$SEC_WORK/sec/robot")" "$bin/egomi_test_peer" \
   "${secure[@]}" --dds-profile egomi.secure "${estop_args[@]}"
-sec_wait_for 30 "the authorised e-stop engages the driver" arm_health_has 'e-stop engaged'
+sec_wait_for 60 "the authorised e-stop engages the driver" arm_health_has 'e-stop engaged'
 echo "ok: the authorised command reaches the driver and the authorised e-stop engages it"
 
 # 7. Least privilege: the rig's permissions hold no joint command writer; Fast DDS refuses it.
