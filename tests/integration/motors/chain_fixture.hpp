@@ -50,9 +50,12 @@ inline ChainConfig yam_chain(const std::string& bus_url, double rate_hz = 250.0)
   c.group = "neck";
   c.bus_url = bus_url;
   c.rate_hz = rate_hz;
-  // Tests share a loaded machine with other tests: a motor is declared lost only after half
-  // a second (the test of that check drops replies for longer).
+  // Tests share a loaded machine with other tests (and the QEMU guest's vCPU stalls for tens
+  // of milliseconds under TCG): a motor is declared lost only after half a second (the test of
+  // that check drops replies for longer), and the motors' own TIMEOUT register is half a
+  // second too, so a stalled chain thread does not trip the motor's lost-communication fault.
   c.motor_lost_s = 0.5;
+  c.motor_timeout_s = 0.5;
   for (uint32_t i = 0; i < 6; ++i) {
     MotorConfig m;
     m.joint = "neck_" + std::to_string(i);

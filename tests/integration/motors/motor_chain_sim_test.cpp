@@ -24,7 +24,7 @@ TEST_F(ChainOnSim, StartUpReadsRegistersSetsMitAndTheMotorTimeoutThenEnables) {
   for (const auto& s : sim_->status()) {
     SCOPED_TRACE(s.id);
     EXPECT_EQ(s.ctrl_mode, dm::ControlMode::kMit);
-    EXPECT_EQ(s.timeout_register, 1000u);  // 0.05 s in units of 50 µs
+    EXPECT_EQ(s.timeout_register, 10000u);  // motor_timeout_s 0.5 s in units of 50 µs
     EXPECT_EQ(s.state, static_cast<uint8_t>(dm::MotorState::kEnabled));
     EXPECT_DOUBLE_EQ(snap.motors[s.id - 1u].limits.vmax_rad_s, s.limits.vmax_rad_s);
   }
