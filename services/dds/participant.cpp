@@ -2,10 +2,13 @@
 #include "services/dds/participant.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastrtps/types/TypesBase.h>
+#include <spdlog/spdlog.h>
 
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 #include <system_error>
 
 #include "services/dds/dds_error.hpp"
@@ -46,7 +49,46 @@ void load_profiles_once(const std::string& file) {
   loaded = file;
 }
 
+std::string guid_text(const eprosima::fastrtps::rtps::GUID_t& guid) {
+  std::ostringstream out;
+  out << guid;
+  return out.str();
+}
+
 }  // namespace
+
+// Remote participants coming and going and, with DDS Security, authenticated or refused: the
+// first thing to look at when two services do not see each other (docs/troubleshooting.md).
+// Fast DDS 2.9 reports a secure participant as discovered before its handshake; one that is
+// discovered but never authenticated nor refused is a handshake that hangs (docs/security.md).
+class Participant::Events : public fdds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(fdds::DomainParticipant* /*self*/,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+    const std::string name(info.info.m_participantName.c_str());
+    const std::string guid = guid_text(info.info.m_guid);
+    switch (info.status) {
+      case Status::DISCOVERED_PARTICIPANT: spdlog::debug("DDS: participant '{}' ({}) discovered", name, guid); break;
+      case Status::CHANGED_QOS_PARTICIPANT: break;
+      case Status::REMOVED_PARTICIPANT: spdlog::debug("DDS: participant '{}' ({}) left", name, guid); break;
+      case Status::DROPPED_PARTICIPANT:
+        spdlog::info("DDS: participant '{}' ({}) dropped: no announcement within its lease", name, guid);
+        break;
+    }
+  }
+
+  void onParticipantAuthentication(fdds::DomainParticipant* /*self*/,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHENTICATION_STATUS;
+    if (info.status == Status::AUTHORIZED_PARTICIPANT) {
+      spdlog::debug("DDS Security: participant {} authenticated", guid_text(info.guid));
+    } else {
+      spdlog::warn("DDS Security: participant {} failed authentication or its permissions; ignored",
+                   guid_text(info.guid));
+    }
+  }
+};
 
 Participant::Participant(ParticipantOptions options) : options_(std::move(options)) {}
 
@@ -63,7 +105,9 @@ std::shared_ptr<Participant> Participant::create(const ParticipantOptions& optio
                    "' is not defined in " + self->options_.profiles_file);
   }
   qos.name(self->options_.name);
-  self->participant_ = factory->create_participant(self->options_.domain_id, qos);
+  self->events_ = std::make_unique<Events>();
+  self->participant_ = factory->create_participant(self->options_.domain_id, qos, self->events_.get(),
+                                                   fdds::StatusMask::none());
   if (self->participant_ == nullptr) {
     throw DdsError("could not create the DDS participant on domain " +
                    std::to_string(self->options_.domain_id) + " with profile '" +

@@ -66,7 +66,10 @@ class Participant {
  private:
   explicit Participant(ParticipantOptions options);
 
+  class Events;  // logs remote participants discovered, dropped, refused
+
   ParticipantOptions options_;
+  std::unique_ptr<Events> events_;  // outlives participant_ (deleted in ~Participant)
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
