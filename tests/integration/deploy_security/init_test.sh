@@ -61,12 +61,14 @@ need(rule.find("allow_unauthenticated_participants").text == "false", "governanc
 need(rule.find("enable_join_access_control").text == "true", "no join access control")
 need(rule.find("discovery_protection_kind").text == "ENCRYPT", "discovery not protected")
 need(rule.find("liveliness_protection_kind").text == "ENCRYPT", "liveliness not protected")
+need(rule.find("rtps_protection_kind").text == "SIGN", "RTPS messages not signed (SIGN: docs/security.md)")
 need([i.text for i in rule.iter("id")] == ["7"], "governance domains != [7]")
 egomi = [r for r in rule.iter("topic_rule") if r.find("topic_expression").text == "egomi/*"]
 need(len(egomi) == 1, "no egomi/* topic rule")
 for k in ("enable_read_access_control", "enable_write_access_control"):
     need(egomi[0].find(k).text == "true", k)
 need(egomi[0].find("data_protection_kind").text == "ENCRYPT", "egomi/* data not encrypted")
+need(egomi[0].find("metadata_protection_kind").text == "ENCRYPT", "egomi/* metadata not encrypted")
 p = ET.parse(f"{out}/robot/permissions.xml").getroot()
 need(p.find(".//subject_name").text == "CN=egomi-robot,O=EgoMI", "robot's subject_name")
 need(p.find(".//default").text == "DENY", "default is not DENY")
