@@ -28,6 +28,7 @@
 #include "services/dm/dm_protocol.hpp"
 #include "tests/integration/deploy_faults/bus_watch.hpp"
 #include "tests/integration/deploy_faults/sim_stack.hpp"
+#include "tests/support/dds_harness.hpp"
 
 namespace egomi {
 namespace {
@@ -88,6 +89,15 @@ class FaultTest : public ::testing::Test {
     if (stack_) {
       EXPECT_EQ(stack_->stop(), std::optional<int>(0)) << stack_->launcher_output();
     }
+    stack_.reset();  // this test's own participant too
+    // A clean stop leaves no shared memory behind; a process killed with SIGKILL cannot
+    // remove its segments. Those are removed here, as `fastdds shm clean` and a reboot do on
+    // the robot, and listed.
+    const auto left = shm_.remove_added();
+    if (killed_pid_ < 0) {
+      EXPECT_EQ(left, std::vector<std::string>{}) << "left in /dev/shm by a clean run";
+    }
+    for (const auto& f : left) std::printf("removed /dev/shm/%s (left by the process killed with SIGKILL)\n", f.c_str());
   }
 
   virtual std::string slow_restart_unit() const { return ""; }
@@ -128,6 +138,7 @@ class FaultTest : public ::testing::Test {
     return received_;
   }
 
+  const testing::ShmSnapshot shm_;  // before anything of the stack exists
   std::vector<Chain> chains_;
   std::vector<std::unique_ptr<BusWatch>> watches_;
   std::unique_ptr<SimStack> stack_;
