@@ -25,17 +25,10 @@ trap cleanup EXIT
 fail() { echo "FAILED: $*"; exit 1; }
 [[ -x $bin_dir/egomi_test_peer ]] || fail "$bin_dir/egomi_test_peer not built"
 
-# The verb, as profiles.bash runs it (./egomi when it knows it, else the sourced file).
-generate() {  # ARGS...; output in $work/out, status in $rc
+# The verb as an operator runs it; output in $work/out, status in $rc.
+generate() {  # ARGS...
   rc=0
-  (
-    EGOMI_SHARE="$src_dir/deploy"
-    log() { printf '[egomi] %s\n' "$*" >&2; }
-    die() { printf '[egomi] error: %s\n' "$*" >&2; exit 1; }
-    egomi_command() { :; }
-    source "$src_dir/deploy/dds/commands.bash"
-    cmd_dds_profiles "$@"
-  ) >"$work/out" 2>&1 || rc=$?
+  "$src_dir/egomi" dds-profiles "$@" >"$work/out" 2>&1 || rc=$?
 }
 expect() {  # STATUS MESSAGE ARGS...
   local status=$1 message=$2; shift 2

@@ -1,6 +1,6 @@
 # The site profiles file of the multi-host tests, written the way an operator writes one:
 # `./egomi dds-profiles` with the two discovery servers (robot, gpu) and the three hosts as
-# static peers. Until ./egomi knows the verb, deploy/dds/commands.bash is sourced directly.
+# static peers.
 # Sourced by *_test.sh here after netns.bash (needs MH_ADDR, fail).
 
 mh_write_profiles() {  # SOURCE_DIR OUT_FILE; prints OUT_FILE
@@ -8,17 +8,6 @@ mh_write_profiles() {  # SOURCE_DIR OUT_FILE; prints OUT_FILE
   local servers="${MH_ADDR[robot]}:11811,${MH_ADDR[gpu]}:11811"
   local peers="${MH_ADDR[robot]},${MH_ADDR[gpu]},${MH_ADDR[rig]}"
   local -a args=(--discovery-servers "$servers" --static-peers "$peers" --out "$out")
-  if "$src/egomi" help 2>/dev/null | grep -q '^  dds-profiles '; then
-    "$src/egomi" dds-profiles "${args[@]}" 2>"$out.log" || fail "./egomi dds-profiles failed: $(cat "$out.log")"
-  else
-    (
-      EGOMI_SHARE="$src/deploy"
-      log() { printf '[egomi] %s\n' "$*" >&2; }
-      die() { printf '[egomi] error: %s\n' "$*" >&2; exit 1; }
-      egomi_command() { :; }
-      source "$src/deploy/dds/commands.bash"
-      cmd_dds_profiles "${args[@]}"
-    ) 2>"$out.log" || fail "dds-profiles (deploy/dds/commands.bash) failed: $(cat "$out.log")"
-  fi
+  "$src/egomi" dds-profiles "${args[@]}" 2>"$out.log" || fail "./egomi dds-profiles failed: $(cat "$out.log")"
   echo "$out"
 }

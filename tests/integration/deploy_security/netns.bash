@@ -127,18 +127,5 @@ sec_count() {
   echo "${n:-0}"
 }
 
-# ./egomi security ...: through the front-end once it sources deploy/security/commands.bash,
-# otherwise by sourcing the plugin the same way ./egomi does.
-sec_egomi_security() {
-  if grep -q 'security/commands.bash' "$SEC_SRC/deploy/egomi-commands.bash" 2>/dev/null; then
-    EGOMI_BUILD_DIR=${SEC_BUILD_DIR:-$SEC_SRC/build} "$SEC_SRC/egomi" security "$@"
-  else
-    bash -c 'set -euo pipefail
-      EGOMI_SHARE=$1/deploy; shift
-      log() { printf "[egomi] %s\n" "$*" >&2; }
-      die() { printf "[egomi] error: %s\n" "$*" >&2; exit 1; }
-      egomi_command() { :; }
-      source "$EGOMI_SHARE/security/commands.bash"
-      cmd_security "$@"' egomi-security "$SEC_SRC" "$@"
-  fi
-}
+# ./egomi security ..., as an operator runs it.
+sec_egomi_security() { EGOMI_BUILD_DIR=${SEC_BUILD_DIR:-$SEC_SRC/build} "$SEC_SRC/egomi" security "$@"; }
