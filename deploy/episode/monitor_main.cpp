@@ -102,15 +102,17 @@ class EpisodeMonitor final : public egomi::dds::Service {
                  wait_for_.empty() ? std::string("no") : std::to_string(wait_for_.size()), start_timeout_s_);
     while (!shutdown.wait_for(0.05)) {
       const int64_t now_ns = egomi::monotonic_ns();
+      bool started = false;
       {
         const std::lock_guard lock(mutex_);
-        if (log_.start_mono_ns == 0 && services_ready()) armed_ = true;
-        if (log_.start_mono_ns != 0 && now_ns >= log_.start_mono_ns + egomi::s_to_ns(duration_s_)) {
+        started = log_.start_mono_ns != 0;
+        if (!started && services_ready()) armed_ = true;
+        if (started && now_ns >= log_.start_mono_ns + egomi::s_to_ns(duration_s_)) {
           log_.end_mono_ns = now_ns;
           break;
         }
       }
-      if (log_.start_mono_ns == 0 && now_ns - begin_ns > egomi::s_to_ns(start_timeout_s_)) {
+      if (!started && now_ns - begin_ns > egomi::s_to_ns(start_timeout_s_)) {
         readers_.clear();
         status_line_end();
         spdlog::error("the episode did not start within {:.0f} s: {}", start_timeout_s_, waiting_for());
