@@ -13,6 +13,8 @@
 #include <ctime>
 #include <fstream>
 
+#include "services/core/clock.hpp"
+
 namespace egomi::launch {
 
 namespace {
@@ -147,8 +149,7 @@ int kill_descendants(const std::vector<pid_t>& pgids, double timeout_s) {
   for (pid_t g : pgids) {
     if (g > 0 && ::kill(-g, SIGKILL) == 0) ++killed;
   }
-  timespec start{};
-  clock_gettime(CLOCK_MONOTONIC, &start);
+  const int64_t start_ns = monotonic_ns();
   for (int round = 0; round < 1000; ++round) {
     while (::waitpid(-1, nullptr, WNOHANG) > 0) {
     }
@@ -157,12 +158,7 @@ int kill_descendants(const std::vector<pid_t>& pgids, double timeout_s) {
     for (pid_t p : left) {
       if (::kill(p, SIGKILL) == 0) ++killed;
     }
-    timespec now{};
-    clock_gettime(CLOCK_MONOTONIC, &now);
-    if (static_cast<double>(now.tv_sec - start.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec - start.tv_nsec) >
-        timeout_s) {
-      break;
-    }
+    if (ns_to_s(monotonic_ns() - start_ns) > timeout_s) break;
     ::usleep(10'000);
   }
   return killed;

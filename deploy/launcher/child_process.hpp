@@ -32,7 +32,7 @@ struct SpawnResult {
 
 SpawnResult spawn_child(const SpawnRequest& request);
 
-// Every process whose parent is this one, by /proc (excluding those in `keep`).
+// Every process whose parent is this one, by /proc.
 std::vector<pid_t> child_pids();
 
 // SIGKILL to every process group in `pgids` and every remaining child, then reap them, for up

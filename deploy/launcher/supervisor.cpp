@@ -23,17 +23,12 @@
 #include "deploy/launcher/child_process.hpp"
 #include "deploy/launcher/notify_socket.hpp"
 #include "deploy/launcher/unit_output.hpp"
+#include "services/core/clock.hpp"
 
 namespace egomi::launch {
 
 namespace {
 
-int64_t now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-int64_t to_ns(double s) { return static_cast<int64_t>(s * 1e9); }
 std::string seconds(double s) {
   char b[32];
   std::snprintf(b, sizeof b, "%.1f s", s);
@@ -231,7 +226,7 @@ void Supervisor::begin_stop(const std::string& why) {
   say("stopping " + std::to_string(units_.size()) + " units (" + why + ")");
   if (job_pid_ > 0) {
     ::kill(job_pid_, SIGTERM);
-    job_kill_at_ns_ = now_ns() + to_ns(10.0);
+    job_kill_at_ns_ = monotonic_ns() + s_to_ns(10.0);
   }
 }
 
@@ -304,7 +299,7 @@ void Supervisor::on_exit(std::size_t i, int status, int64_t now) {
     if (failure) stack_failure_ = u.plan->name + " " + what;
     return;
   }
-  const int64_t window = to_ns(u.plan->file.start_limit_interval_s);
+  const int64_t window = s_to_ns(u.plan->file.start_limit_interval_s);
   while (!u.start_times_ns.empty() && window > 0 && now - u.start_times_ns.front() > window) u.start_times_ns.pop_front();
   const int burst = u.plan->file.start_limit_burst;
   if (burst > 0 && window > 0 && static_cast<int>(u.start_times_ns.size()) >= burst) {
@@ -315,7 +310,7 @@ void Supervisor::on_exit(std::size_t i, int status, int64_t now) {
   }
   ++u.restarts;
   u.state = State::kRestartWait;
-  u.restart_at_ns = now + to_ns(u.plan->file.restart_s);
+  u.restart_at_ns = now + s_to_ns(u.plan->file.restart_s);
   say(u.plan->name + " " + what + ": restarting in " + seconds(u.plan->file.restart_s) + " (restart " +
       std::to_string(u.restarts) + ")");
 }
@@ -324,7 +319,7 @@ void Supervisor::timers(int64_t now) {
   for (auto& u : units_) {
     if (u.state == State::kStarting && !u.start_timed_out) {
       const double t = start_timeout_s(u);
-      if (t > 0 && now - u.started_ns > to_ns(t)) {
+      if (t > 0 && now - u.started_ns > s_to_ns(t)) {
         u.start_timed_out = true;
         u.output->note("not ready within " + seconds(t));
         if (phase_ == Phase::kStarting) {
@@ -338,12 +333,12 @@ void Supervisor::timers(int64_t now) {
       }
     }
     const double wd = u.plan->file.watchdog_s;
-    if (u.state == State::kReady && wd > 0 && !u.watchdog_fired && running(u) && now - u.last_ping_ns > to_ns(wd)) {
+    if (u.state == State::kReady && wd > 0 && !u.watchdog_fired && running(u) && now - u.last_ping_ns > s_to_ns(wd)) {
       u.watchdog_fired = true;
       say(u.plan->name + ": watchdog timeout (no WATCHDOG=1 for " + seconds(wd) + "): SIGABRT");
       u.output->note("watchdog timeout: SIGABRT");
       signal_group(u, SIGABRT);
-      u.kill_at_ns = now + to_ns(u.plan->file.timeout_stop_s > 0 ? u.plan->file.timeout_stop_s : 90.0);
+      u.kill_at_ns = now + s_to_ns(u.plan->file.timeout_stop_s > 0 ? u.plan->file.timeout_stop_s : 90.0);
     }
     if (u.state == State::kRestartWait && phase_ == Phase::kUp && now >= u.restart_at_ns) {
       start(static_cast<std::size_t>(&u - units_.data()), now);
@@ -384,7 +379,7 @@ void Supervisor::advance_stop(int64_t now) {
     if (!o_.quiet) say("stop " + u.plan->name + " (pid " + std::to_string(u.pid) + ")");
     signal_group(u, SIGTERM);
     const double t = u.plan->file.timeout_stop_s > 0 ? u.plan->file.timeout_stop_s : 90.0;
-    if (u.kill_at_ns == 0 || u.kill_at_ns > now + to_ns(t)) u.kill_at_ns = now + to_ns(t);
+    if (u.kill_at_ns == 0 || u.kill_at_ns > now + s_to_ns(t)) u.kill_at_ns = now + s_to_ns(t);
   }
 }
 
@@ -464,9 +459,9 @@ int Supervisor::run() {
     return 1;
   }
   ::prctl(PR_SET_CHILD_SUBREAPER, 1);
-  t0_ns_ = now_ns();
+  t0_ns_ = monotonic_ns();
   for (;;) {
-    const int64_t now = now_ns();
+    const int64_t now = monotonic_ns();
     if (phase_ == Phase::kStarting) {
       for (std::size_t i = 0; i < units_.size() && phase_ == Phase::kStarting; ++i) {
         Unit& u = units_[i];
@@ -510,7 +505,7 @@ int Supervisor::run() {
       say(std::string("error: poll: ") + std::strerror(errno));
       fatal(1, "poll failed", nullptr);
     }
-    const int64_t t = now_ns();
+    const int64_t t = monotonic_ns();
     if (n > 0 && (fds[1].revents & POLLIN)) {
       for (const auto& m : notify_.receive()) on_notify(m, t);
     }
