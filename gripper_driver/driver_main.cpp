@@ -12,24 +12,13 @@
 #include "egomi_msgs/Gripper.h"
 #include "gripper_driver/gripper_driver.hpp"
 #include "services/core/clock.hpp"
+#include "services/dds/lifecycle_name.hpp"
 #include "services/dds/service_main.hpp"
 #include "services/dds/topics.hpp"
 
 namespace {
 
 using egomi::gripper::DriverOptions;
-
-const char* state_name(egomi::msg::LifecycleState s) {
-  switch (s) {
-    case egomi::msg::LIFECYCLE_UNCONFIGURED: return "unconfigured";
-    case egomi::msg::LIFECYCLE_CONFIGURED: return "configured";
-    case egomi::msg::LIFECYCLE_INACTIVE: return "inactive";
-    case egomi::msg::LIFECYCLE_ACTIVE: return "active";
-    case egomi::msg::LIFECYCLE_ERROR: return "error";
-    case egomi::msg::LIFECYCLE_FINALIZED: return "finalized";
-  }
-  return "unknown";
-}
 
 class GripperDriverService final : public egomi::dds::Service {
  public:
@@ -116,7 +105,7 @@ class GripperDriverService final : public egomi::dds::Service {
       if (r.state != last_state || r.fault_name != last_fault) {
         node.health().set_state(r.state);
         node.health().set_message(r.fault_name.empty() ? "" : "fault: " + r.fault_name);
-        spdlog::info("state {} fault '{}'", state_name(r.state), r.fault_name);
+        spdlog::info("state {} fault '{}'", egomi::dds::lifecycle_name(r.state), r.fault_name);
         last_state = r.state;
         last_fault = r.fault_name;
       }

@@ -94,7 +94,8 @@ class GripperDriver {
   bool try_open();
   bool transact(Phase phase);
   bool poll_status(int count);
-  // One FC23 exchange: the command registers written, the status read back (true: reading changed).
+  // One FC23 exchange: the command registers written, the status read back. Returns true
+  // like poll_status: a failed exchange is handled by on_bus_outcome and the loop goes on.
   bool write_command(const CommandRegisters& command);
   bool on_bus_outcome(BusOutcome outcome);
   void accept_status(const uint16_t* regs, int count);
