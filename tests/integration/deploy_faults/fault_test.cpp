@@ -26,6 +26,7 @@
 #include "services/dds/topics.hpp"
 #include "services/dds/writer.hpp"
 #include "services/dm/dm_protocol.hpp"
+#include "services/motors/chain_config.hpp"
 #include "tests/integration/deploy_faults/bus_watch.hpp"
 #include "tests/integration/deploy_faults/sim_stack.hpp"
 #include "tests/support/dds_harness.hpp"
@@ -37,7 +38,8 @@ using testing::BusWatch;
 using testing::SimStack;
 using testing::wait_until;
 
-// The chains of the simulated robot as sim.yaml wires them: bus URL and motor ids.
+// The chains of the simulated robot as sim.yaml wires them (read as the drivers read them):
+// bus URL, motor ids, command timeout.
 struct Chain {
   std::string name;
   std::string bus;
@@ -49,11 +51,11 @@ std::vector<Chain> chains_of_sim_config() {
   const auto file = config::ConfigFile::load(SimStack::sim_config());
   std::vector<Chain> out;
   for (const char* driver : {"arm_driver", "neck_driver"}) {
-    const auto chains = file.section(driver).optional_child("chains");
+    const auto chains = file.section(driver).child("chains");
     for (const auto& name : chains.keys()) {
-      const auto c = chains.optional_child(name);
-      Chain chain{name, c.get<std::string>("bus", ""), {}, c.get<double>("command_timeout_s", 0.1)};
-      for (const auto& j : c.optional_children("joints")) chain.ids.insert(j.get<uint32_t>("id", 0));
+      const motors::ChainConfig c = motors::read_chain_config(chains.child(name), name);
+      Chain chain{name, c.bus_url, {}, c.command_timeout_s};
+      for (const auto& m : c.motors) chain.ids.insert(m.id);
       out.push_back(chain);
     }
   }

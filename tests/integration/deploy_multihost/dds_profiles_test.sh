@@ -9,6 +9,8 @@
 set -euo pipefail
 bin_dir=$(cd "$1" && pwd)
 src_dir=$(cd "$2" && pwd)
+# shellcheck source=../../support/shell_helpers.bash
+source "$src_dir/tests/support/shell_helpers.bash"
 work=$(mktemp -d /tmp/egomi-dds-profiles-test.XXXXXX)
 declare -a pids=()
 cleanup() {
@@ -78,13 +80,7 @@ generate --static-peers 127.0.0.1 --out "$work/again.xml" --base "$out"
 echo "generated: shipped profiles + egomi.ds.client, egomi.ds.super_client (servers 0 and 1 with their prefixes), egomi.peers: ok"
 
 # Fast DDS takes each generated profile: a participant starts (its reader is up).
-domain=""
-for id in $(seq 100 200); do
-  exec {lease_fd}>"/tmp/egomi-dds-domain-$id.lock"
-  if flock -n "$lease_fd"; then domain=$id; break; fi
-  exec {lease_fd}>&-
-done
-[[ -n $domain ]] || fail "no free DDS domain id in 100..200"
+egomi_lease_domain domain || fail "no free DDS domain id in 100..200"
 for profile in egomi.ds.client egomi.ds.super_client egomi.peers; do
   "$bin_dir/egomi_test_peer" --domain "$domain" --log-level warn --dds-profiles "$out" \
     --dds-profile "$profile" --check EeState --topic profiles_test >"$work/$profile.log" 2>&1 &
