@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cassert>
 
+#include "services/math/relative.hpp"
 #include "services/math/se3.hpp"
 
 namespace egomi::episode {
@@ -77,18 +78,9 @@ Trajectory demonstration_on_robot(const std::vector<math::EeSample>& demo_frames
                                   const math::EeSample& anchor, double anchor_t_s) {
   Trajectory out;
   if (demo_frames.empty() || demo_fps <= 0.0) return out;
-  const math::EeSample& first = demo_frames.front();
-  const Eigen::Isometry3d T_left = anchor.X_WL * first.X_WL.inverse();
-  const Eigen::Isometry3d T_right = anchor.X_WR * first.X_WR.inverse();
-  const Eigen::Isometry3d T_head = anchor.X_WH * first.X_WH.inverse();
-  for (std::size_t i = 0; i < demo_frames.size(); ++i) {
-    math::EeSample s = demo_frames[i];
-    s.X_WL = T_left * s.X_WL;
-    s.X_WR = T_right * s.X_WR;
-    s.X_WH = T_head * s.X_WH;
-    out.t_s.push_back(anchor_t_s + static_cast<double>(i) / demo_fps);
-    out.ee.push_back(s);
-  }
+  // As the gateway composes a relative chunk onto the robot's pose now (services/math/relative).
+  out.ee = math::chunk_to_absolute(math::chunk_to_relative(demo_frames, demo_frames.front()), anchor);
+  for (std::size_t i = 0; i < out.ee.size(); ++i) out.t_s.push_back(anchor_t_s + static_cast<double>(i) / demo_fps);
   return out;
 }
 
