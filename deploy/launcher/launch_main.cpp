@@ -31,10 +31,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace egomi::launch;
 
-void say(const std::string& text) {
-  std::fprintf(stderr, "%s%s\n", ::isatty(STDERR_FILENO) == 1 ? "\033[1m[egomi]\033[0m " : "[egomi] ", text.c_str());
-}
-
 int usage_error(const std::string& text) {
   say("error: " + text);
   return 2;

@@ -35,12 +35,6 @@ std::string seconds(double s) {
   return b;
 }
 
-void say(const std::string& text) {
-  const bool tty = ::isatty(STDERR_FILENO) == 1;
-  const std::string line = (tty ? "\033[1m[egomi]\033[0m " : "[egomi] ") + text + "\n";
-  (void)!::write(STDERR_FILENO, line.data(), line.size());
-}
-
 enum class State { kWaiting, kStarting, kReady, kRestartWait, kStopping, kStopped, kExited, kFailed };
 
 const char* state_name(State s) {
@@ -582,6 +576,12 @@ int Supervisor::run() {
 int run_supervisor(const LaunchPlan& plan, const SupervisorOptions& options) {
   Supervisor s(plan, options);
   return s.run();
+}
+
+void say(const std::string& text) {
+  const bool tty = ::isatty(STDERR_FILENO) == 1;
+  const std::string line = (tty ? "\033[1m[egomi]\033[0m " : "[egomi] ") + text + "\n";
+  (void)!::write(STDERR_FILENO, line.data(), line.size());
 }
 
 }  // namespace egomi::launch

@@ -29,6 +29,10 @@ struct SupervisorOptions {
   std::string domain_text;               // for the "up" line
 };
 
+// One line of the launcher's own on stderr: "[egomi] text", the tag bold on a terminal.
+// One write() per line, so it does not interleave with the children's output mid-line.
+void say(const std::string& text);
+
 // Runs the plan to the end. Must be called with SIGINT, SIGTERM and SIGCHLD blocked in every
 // thread (main() does that first).
 int run_supervisor(const LaunchPlan& plan, const SupervisorOptions& options);
