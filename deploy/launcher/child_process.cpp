@@ -144,11 +144,8 @@ std::vector<pid_t> child_pids() {
   return out;
 }
 
-int kill_descendants(const std::vector<pid_t>& pgids, double timeout_s) {
+int kill_descendants(double timeout_s) {
   int killed = 0;
-  for (pid_t g : pgids) {
-    if (g > 0 && ::kill(-g, SIGKILL) == 0) ++killed;
-  }
   const int64_t start_ns = monotonic_ns();
   for (int round = 0; round < 1000; ++round) {
     while (::waitpid(-1, nullptr, WNOHANG) > 0) {

@@ -35,9 +35,11 @@ SpawnResult spawn_child(const SpawnRequest& request);
 // Every process whose parent is this one, by /proc.
 std::vector<pid_t> child_pids();
 
-// SIGKILL to every process group in `pgids` and every remaining child, then reap them, for up
-// to timeout_s. Returns how many processes it had to kill.
-int kill_descendants(const std::vector<pid_t>& pgids, double timeout_s);
+// SIGKILL to every remaining child, round after round (the launcher is a subreaper, so a
+// killed child's own children become its children), reaping them, for up to timeout_s.
+// Returns how many processes it had to kill. By process, not by process group: the group id
+// of a unit that exited long ago may belong to an unrelated process by now.
+int kill_descendants(double timeout_s);
 
 // "exit 0", "exit 2", "signal 9 (Killed)" for a wait status.
 std::string describe_wait_status(int status);

@@ -137,7 +137,6 @@ class Supervisor {
   pid_t job_pid_ = -1;
   std::optional<int> job_status_;
   int64_t job_kill_at_ns_ = 0;
-  std::vector<pid_t> pgids_;           // every process group made, for the final sweep
 };
 
 std::vector<std::string> Supervisor::unit_env(const Unit& u) const {
@@ -175,7 +174,6 @@ void Supervisor::start(std::size_t i, int64_t now) {
   }
   u.pid = u.pgid = s.pid;
   u.output_fd = s.output_fd;
-  pgids_.push_back(s.pid);
   std::string cmd;
   for (const auto& a : u.plan->argv) cmd += (cmd.empty() ? "" : " ") + a;
   u.output->note("started pid " + std::to_string(s.pid) + ": " + cmd);
@@ -542,8 +540,8 @@ int Supervisor::run() {
       u.output_fd = -1;
     }
   }
-  const int leftovers = kill_descendants(pgids_, 5.0);
-  if (leftovers > 0) say("killed " + std::to_string(leftovers) + " leftover process group(s) or process(es)");
+  const int leftovers = kill_descendants(5.0);
+  if (leftovers > 0) say("killed " + std::to_string(leftovers) + " leftover process(es)");
   phase_ = Phase::kStopped;
   write_state();
 
