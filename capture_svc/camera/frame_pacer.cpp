@@ -1,9 +1,6 @@
 // FramePacer: see frame_pacer.hpp.
 #include "capture_svc/camera/frame_pacer.hpp"
 
-#include <time.h>
-
-#include <cerrno>
 #include <cmath>
 
 #include "services/core/clock.hpp"
@@ -29,13 +26,7 @@ int64_t FramePacer::wait() {
     index_ = 0;
     return now_ns;
   }
-  if (due_ns > now_ns) {
-    timespec ts{};
-    ts.tv_sec = static_cast<time_t>(due_ns / 1'000'000'000);
-    ts.tv_nsec = static_cast<long>(due_ns % 1'000'000'000);
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-    }
-  }
+  if (due_ns > now_ns) sleep_until_monotonic_ns(due_ns);
   return due_ns;
 }
 

@@ -8,7 +8,6 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <ctime>
 
 #include "services/can/can_error.hpp"
 #include "services/core/clock.hpp"
@@ -140,10 +139,7 @@ int MotorChain::index_of_master(uint32_t id) const {
 
 bool MotorChain::sleep_until(int64_t deadline_mono_ns) {
   if (deadline_mono_ns <= monotonic_ns()) return !stop_requested_;  // late: no syscall
-  const timespec ts{static_cast<time_t>(deadline_mono_ns / 1'000'000'000),
-                    static_cast<long>(deadline_mono_ns % 1'000'000'000)};
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
+  sleep_until_monotonic_ns(deadline_mono_ns);
   return !stop_requested_;
 }
 
@@ -542,8 +538,7 @@ void MotorChain::shutdown_motors() {
     for (int64_t k = 0; k < cycles; ++k) {
       cycle(monotonic_ns());
       next += s_to_ns(period_s_);
-      const timespec ts{static_cast<time_t>(next / 1'000'000'000), static_cast<long>(next % 1'000'000'000)};
-      clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+      sleep_until_monotonic_ns(next);
     }
   }
   if (!special_all(dm::Special::kDisable)) {

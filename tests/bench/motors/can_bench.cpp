@@ -314,8 +314,7 @@ LogicCpuResult run_logic_cpu(std::size_t n, double duration_s) {
     const int64_t stop_at = next + egomi::s_to_ns(duration_s);
     while (next < stop_at) {
       next += period_ns;
-      const timespec ts{static_cast<time_t>(next / 1'000'000'000), static_cast<long>(next % 1'000'000'000)};
-      clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+      egomi::sleep_until_monotonic_ns(next);
       for (std::size_t i = 0; i < n; ++i) {
         bus.send(can::make_frame(static_cast<uint32_t>(i + 1), dm::encode_mit(dm::damping_command(1.0), limits)));
       }
