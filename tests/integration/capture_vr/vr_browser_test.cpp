@@ -132,6 +132,7 @@ class VrBrowser : public ::testing::Test {
                                  "--enable-unsafe-swiftshader", "--enable-logging=stderr", "--v=0",
                                  "--user-data-dir=" + profile, url},
         std::map<std::string, std::string>{{"HOME", dir_.string()},
+                                           {"TMPDIR", dir_.string()},  // its singleton socket folder
                                            {"XDG_CONFIG_HOME", (dir_ / "config").string()},
                                            {"XDG_CACHE_HOME", (dir_ / "cache").string()}});
   }

@@ -5,9 +5,6 @@
 // downscaled 320x180 images, poses and stamps; the NaN poses are counted on health.
 #include <gtest/gtest.h>
 
-#include <stdlib.h>
-
-#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -25,6 +22,7 @@
 #include "sparks_svc/index_episode.hpp"
 #include "tests/support/dds_harness.hpp"
 #include "tests/support/process.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace egomi::sparks {
 namespace {
@@ -61,10 +59,8 @@ math::EeVector ee_at(int i) {
 TEST(SparksServiceTest, EverySetOverDdsIsTheOfflineMemoryOfTheSameStream) {
   const ShmSnapshot shm;
   const DomainLease domain;
-  char dir_template[] = "/tmp/egomi-sparks-svc-XXXXXX";
-  ASSERT_NE(mkdtemp(dir_template), nullptr);
-  const std::string dir = dir_template;
-  const std::string config = dir + "/sparks.yaml";
+  const testing::TempDir dir("egomi-sparks-svc");
+  const std::string config = dir.file("sparks.yaml");
   std::ofstream(config) << "common:\n  dds: {health_period_s: 0.2}\n"
                            "sparks_svc:\n  selection: {lookback_L: " << kL << ", keyframes_K: " << kK << "}\n";
   {
@@ -171,7 +167,6 @@ TEST(SparksServiceTest, EverySetOverDdsIsTheOfflineMemoryOfTheSameStream) {
     }, 10.0)) << "non_finite_pose on health";
     EXPECT_EQ(svc.terminate(10.0), 0) << svc.stderr_text();
   }
-  std::filesystem::remove_all(dir);
   EXPECT_TRUE(shm.added().empty());
 }
 

@@ -7,6 +7,7 @@
 
 #include "ik_svc/robot_scene.hpp"
 #include "services/config/config_error.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace egomi::ik {
 namespace {
@@ -58,16 +59,13 @@ TEST(RobotSceneTest, NeckBaseFollowsTheTorsoThroughTheMount) {
   EXPECT_LE((R_FC.col(2) + Eigen::Vector3d::UnitX()).norm(), 1e-12);
 }
 
-std::filesystem::path write_scene(const std::string& name, const std::string& text) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("egomi-ik-scene-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+// A scene file `name` holding `text` beside copies of the shipped URDFs, in `dir`.
+std::filesystem::path write_scene(const testing::TempDir& dir, const std::string& name, const std::string& text) {
   for (const char* f : {"egomi_rby1_torso_arms.urdf", "egomi_yam_neck.urdf"}) {
-    std::filesystem::copy_file(RobotScene::default_scene_path().parent_path() / f, dir / f,
-                               std::filesystem::copy_options::overwrite_existing);
+    std::filesystem::copy_file(RobotScene::default_scene_path().parent_path() / f, dir.file(f));
   }
-  std::ofstream(dir / name) << text;
-  return dir / name;
+  std::ofstream(dir.file(name)) << text;
+  return dir.file(name);
 }
 
 std::string shipped_scene_text() {
@@ -78,10 +76,11 @@ std::string shipped_scene_text() {
 }
 
 TEST(RobotSceneTest, ATypoInTheSceneIsAConfigErrorNamingTheKey) {
+  const testing::TempDir dir("egomi-ik-scene");
   std::string text = shipped_scene_text();
   text.replace(text.find("mount_link: "), 12, "mount_lnk: ");
   try {
-    RobotScene::load(write_scene("typo.yaml", text));
+    RobotScene::load(write_scene(dir, "typo.yaml", text));
     FAIL() << "expected a ConfigError";
   } catch (const config::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("mount_link"), std::string::npos) << e.what();
@@ -89,15 +88,17 @@ TEST(RobotSceneTest, ATypoInTheSceneIsAConfigErrorNamingTheKey) {
 }
 
 TEST(RobotSceneTest, MountingTheNeckOffTheTorsoIsRejected) {
+  const testing::TempDir dir("egomi-ik-scene");
   std::string text = shipped_scene_text();
   text.replace(text.find("mount_link: torso_link_5"), 24, "mount_link: left_arm_link_2");
-  EXPECT_THROW(RobotScene::load(write_scene("arm_mount.yaml", text)), config::ConfigError);
+  EXPECT_THROW(RobotScene::load(write_scene(dir, "arm_mount.yaml", text)), config::ConfigError);
 }
 
 TEST(RobotSceneTest, AMissingLinkIsAnError) {
+  const testing::TempDir dir("egomi-ik-scene");
   std::string text = shipped_scene_text();
   text.replace(text.find("left_flange_link: left_arm_flange"), 33, "left_flange_link: nowhere");
-  EXPECT_THROW(RobotScene::load(write_scene("missing.yaml", text)), std::invalid_argument);
+  EXPECT_THROW(RobotScene::load(write_scene(dir, "missing.yaml", text)), std::invalid_argument);
 }
 
 }  // namespace
