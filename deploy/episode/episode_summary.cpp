@@ -50,6 +50,23 @@ const HealthReport* report_at(const std::vector<HealthReport>& reports, int64_t 
   return found != nullptr ? found : (reports.empty() ? nullptr : &reports.front());
 }
 
+// Intervals between consecutive times in [from_ns, to_ns] (ms), and each one's distance from
+// the period (ms): the jitter of a periodic arrival or wake-up.
+struct Intervals {
+  std::vector<double> t_s, interval_ms, jitter_ms;
+};
+Intervals intervals_of(const std::vector<int64_t>& times_ns, int64_t from_ns, int64_t to_ns, double period_ms) {
+  Intervals out;
+  for (std::size_t i = 1; i < times_ns.size(); ++i) {
+    if (times_ns[i - 1] < from_ns || times_ns[i] > to_ns) continue;
+    const double dt_ms = static_cast<double>(times_ns[i] - times_ns[i - 1]) * 1e-6;
+    out.t_s.push_back(seconds_between(from_ns, times_ns[i]));
+    out.interval_ms.push_back(dt_ms);
+    out.jitter_ms.push_back(std::abs(dt_ms - period_ms));
+  }
+  return out;
+}
+
 uint64_t increase(uint64_t before, uint64_t after) { return after >= before ? after - before : after; }
 
 void summarize_health(const RunLog& log, double health_lost_s, Summary& s) {
@@ -199,16 +216,15 @@ Summary summarize(const RunLog& log, const Demonstration& demo, const Thresholds
   }
 
   const double period_ms = 1e3 / control_rate_hz;
-  std::vector<double> intervals, jitter;
-  for (std::size_t i = 1; i < log.targets.size(); ++i) {
-    const double dt_ms = static_cast<double>(log.targets[i].receive_mono_ns - log.targets[i - 1].receive_mono_ns) * 1e-6;
-    intervals.push_back(dt_ms);
-    jitter.push_back(std::abs(dt_ms - period_ms));
-    s.control_interval_t_s.push_back(seconds_between(log.start_mono_ns, log.targets[i].receive_mono_ns));
-  }
-  s.control_interval_series_ms = intervals;
-  s.control_interval_ms = stats_of(std::move(intervals));
-  s.control_jitter_ms = stats_of(std::move(jitter));
+  std::vector<int64_t> arrivals_ns;
+  for (const auto& t : log.targets) arrivals_ns.push_back(t.receive_mono_ns);
+  Intervals control = intervals_of(arrivals_ns, log.start_mono_ns, log.end_mono_ns, period_ms);
+  s.control_interval_t_s = control.t_s;
+  s.control_interval_series_ms = control.interval_ms;
+  s.control_interval_ms = stats_of(std::move(control.interval_ms));
+  s.control_jitter_ms = stats_of(std::move(control.jitter_ms));
+  s.host_timer_jitter_ms =
+      stats_of(intervals_of(log.timer_probe_wake_mono_ns, log.start_mono_ns, log.end_mono_ns, period_ms).jitter_ms);
 
   s.topics = log.topics;
   for (const auto& [topic, count] : log.topics) {
@@ -232,7 +248,12 @@ Summary summarize(const RunLog& log, const Demonstration& demo, const Thresholds
   add_check(s, "IK saturation, head solver", s.ik_seen ? s.ik_head_saturation : nan, th.ik_head_saturation_max_fraction, "");
   add_check(s, "inference latency p99", s.inference_window_p99_ms.empty() ? nan : s.inference_p99_ms,
             th.inference_latency_p99_max_ms, "ms");
-  add_check(s, "control jitter p99", s.control_jitter_ms.n > 0 ? s.control_jitter_ms.p99 : nan,
+  // The stack's share of the jitter: what the host's own timer shows in the same run is the
+  // machine's, not the stack's (a shared, loaded machine stretches both alike).
+  add_check(s, "control jitter p99, less the host's",
+            s.control_jitter_ms.n > 0 && s.host_timer_jitter_ms.n > 0
+                ? std::max(0.0, s.control_jitter_ms.p99 - s.host_timer_jitter_ms.p99)
+                : nan,
             th.control_jitter_p99_max_ms, "ms");
   const double total = static_cast<double>(s.received + s.missing);
   add_check(s, "dropped messages", total > 0 ? static_cast<double>(s.missing) / total : nan, th.dropped_max_fraction, "");

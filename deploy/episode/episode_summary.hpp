@@ -20,7 +20,7 @@ struct Thresholds {
   double ik_body_saturation_max_fraction = 0.2;  // solves outside tolerance
   double ik_head_saturation_max_fraction = 0.95;
   double inference_latency_p99_max_ms = 250.0;
-  double control_jitter_p99_max_ms = 15.0;  // |target interval - period| at the IK's side
+  double control_jitter_p99_max_ms = 15.0;  // |target interval - period| at the IK's side, less the host's own
   double dropped_max_fraction = 0.01;       // seq gaps over all tracked topics
   double target_rate_min_fraction = 0.9;    // targets received vs duration x rate
 };
@@ -78,6 +78,7 @@ struct Summary {
   std::vector<double> inference_window_t_s, inference_window_p50_ms, inference_window_p99_ms;
   Stats control_interval_ms;
   Stats control_jitter_ms;
+  Stats host_timer_jitter_ms;           // the monitor's own timer at the same period, same run
   std::vector<double> control_interval_t_s, control_interval_series_ms;
   std::vector<LoopSummary> loops;
   uint64_t received = 0;

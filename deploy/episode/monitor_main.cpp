@@ -19,6 +19,7 @@
 #include "deploy/episode/run_log.hpp"
 #include "deploy/episode/seq_tracker.hpp"
 #include "deploy/episode/summary_text.hpp"
+#include "deploy/episode/timer_probe.hpp"
 #include "policy_gateway/episode.hpp"
 #include "services/core/clock.hpp"
 #include "services/dds/lifecycle_name.hpp"
@@ -95,6 +96,7 @@ class EpisodeMonitor final : public egomi::dds::Service {
 
   int run(egomi::dds::Node& node, egomi::ShutdownSignal& shutdown) override {
     subscribe(node);
+    const ep::TimerProbe host_timer(1.0 / control_rate_hz_);
     node.ready();
     const int64_t begin_ns = egomi::monotonic_ns();
     tty_ = isatty(STDERR_FILENO) == 1;
@@ -121,6 +123,7 @@ class EpisodeMonitor final : public egomi::dds::Service {
       status_line(now_ns);
     }
     readers_.clear();  // no callback runs past this point
+    log_.timer_probe_wake_mono_ns = host_timer.wakes();
     status_line_end();
     if (log_.end_mono_ns == 0) {
       spdlog::warn("stopped before the episode ended");

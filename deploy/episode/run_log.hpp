@@ -54,6 +54,8 @@ struct RunLog {
     uint64_t missing = 0;
   };
   std::map<std::string, TopicCount> topics;
+  // The monitor's own timer at the control period (timer_probe.hpp): the host's jitter.
+  std::vector<int64_t> timer_probe_wake_mono_ns;
 };
 
 }  // namespace egomi::episode

@@ -48,8 +48,10 @@ std::string summary_text(const Summary& s) {
                      100.0 * s.ik_head_saturation);
   out += fmt::format("inference latency: p50 {:.1f} ms (median of 1 s windows), worst window p99 {:.1f} ms\n",
                      s.inference_p50_ms.p50, s.inference_p99_ms);
-  out += fmt::format("control (target/ee at the IK): interval p50 {:.1f} ms, jitter p99 {:.2f} ms, max {:.2f} ms\n",
-                     s.control_interval_ms.p50, s.control_jitter_ms.p99, s.control_jitter_ms.max);
+  out += fmt::format("control (target/ee at the IK): interval p50 {:.1f} ms, jitter p99 {:.2f} ms, max {:.2f} ms; "
+                     "the host's own timer at the same period: jitter p99 {:.2f} ms, max {:.2f} ms\n",
+                     s.control_interval_ms.p50, s.control_jitter_ms.p99, s.control_jitter_ms.max,
+                     s.host_timer_jitter_ms.p99, s.host_timer_jitter_ms.max);
   out += fmt::format("messages: {} received, {} dropped (seq gaps)", s.received, s.missing);
   for (const auto& [topic, c] : s.topics) {
     if (c.missing > 0) out += fmt::format("; {} {}", topic, c.missing);
@@ -91,6 +93,7 @@ nlohmann::json summary_json(const Summary& s) {
   j["inference_latency_ms"] = {{"window_p50", stats_json(s.inference_p50_ms)}, {"worst_window_p99", s.inference_p99_ms}};
   j["control_interval_ms"] = stats_json(s.control_interval_ms);
   j["control_jitter_ms"] = stats_json(s.control_jitter_ms);
+  j["host_timer_jitter_ms"] = stats_json(s.host_timer_jitter_ms);
   j["messages"] = {{"received", s.received}, {"dropped", s.missing}};
   for (const auto& [topic, c] : s.topics) j["topics"][topic] = {{"received", c.received}, {"dropped", c.missing}};
   j["rejected"] = s.rejected;

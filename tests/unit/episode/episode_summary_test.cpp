@@ -55,6 +55,7 @@ ep::RunLog run_following(const ep::Demonstration& demo, std::size_t phase_frames
     log.states.push_back(ep::StateSample{t_rt, measured});
   }
   log.end_mono_ns = t0_mono + 10 * kSecond;
+  for (int64_t k = 0; k <= 250; ++k) log.timer_probe_wake_mono_ns.push_back(t0_mono + k * kSecond / 25);
   log.topics["state/ee"] = {250, 0};
   log.topics["target/ee"] = {250, 0};
   for (int i = 0; i <= 11; ++i) {
@@ -150,6 +151,46 @@ TEST(EpisodeSummary, PerfectFollowerPassesAndTheDemonstrationPhaseIsFound) {
   EXPECT_NEAR(s.control_jitter_ms.max, 0.0, 1e-6);
   EXPECT_TRUE(s.faults.empty());
   EXPECT_TRUE(s.passed) << ep::summary_text(s);
+}
+
+// Every 10th time `late_ms` late: 1 in 10 intervals long by that, the next short by it.
+void delay_every_tenth(std::vector<int64_t>& times_ns, double late_ms) {
+  for (std::size_t i = 5; i < times_ns.size(); i += 10) times_ns[i] += static_cast<int64_t>(late_ms * 1e6);
+}
+
+double check_value(const ep::Summary& s, const std::string& prefix, bool* passed) {
+  for (const auto& c : s.checks) {
+    if (c.name.rfind(prefix, 0) == 0) {
+      *passed = c.passed;
+      return c.value;
+    }
+  }
+  ADD_FAILURE() << "no check named " << prefix;
+  return 0.0;
+}
+
+TEST(EpisodeSummary, ControlJitterCountsOnlyWhatTheHostsOwnTimerDoesNotShow) {
+  const auto demo = synthetic_demo();
+  ep::RunLog log = run_following(demo, 50, 0.0, 5);
+  for (std::size_t i = 5; i < log.targets.size(); i += 10) log.targets[i].receive_mono_ns += 20'000'000;
+  bool passed = true;
+  // A quiet host: the 20 ms are the stack's.
+  ep::Summary s = ep::summarize(log, demo, ep::Thresholds{}, 25.0, 3.0);
+  EXPECT_NEAR(s.control_jitter_ms.p99, 20.0, 1e-6);
+  EXPECT_NEAR(s.host_timer_jitter_ms.p99, 0.0, 1e-6);
+  EXPECT_NEAR(check_value(s, "control jitter p99", &passed), 20.0, 1e-6);
+  EXPECT_FALSE(passed);
+  // The host's own timer was as late as often: the machine's, not the stack's.
+  delay_every_tenth(log.timer_probe_wake_mono_ns, 18.0);
+  s = ep::summarize(log, demo, ep::Thresholds{}, 25.0, 3.0);
+  EXPECT_NEAR(s.host_timer_jitter_ms.p99, 18.0, 1e-6);
+  EXPECT_NEAR(check_value(s, "control jitter p99", &passed), 2.0, 1e-6);
+  EXPECT_TRUE(passed);
+  // Without the host's baseline there is nothing to judge against: the check fails.
+  log.timer_probe_wake_mono_ns.clear();
+  s = ep::summarize(log, demo, ep::Thresholds{}, 25.0, 3.0);
+  check_value(s, "control jitter p99", &passed);
+  EXPECT_FALSE(passed);
 }
 
 TEST(EpisodeSummary, AHandOffByMoreThanTheLimitFailsItsChecks) {
