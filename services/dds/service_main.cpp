@@ -9,6 +9,7 @@
 #include "services/core/command_line.hpp"
 #include "services/core/log.hpp"
 #include "services/dds/dds_error.hpp"
+#include "services/dds/fastdds_log.hpp"
 
 namespace egomi::dds {
 
@@ -124,6 +125,7 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
     return 0;
   }
 
+  const FastDdsLogRoute fastdds_log(parse_log_level(common_options.log_level));
   try {
     Node node(options);
     const int rc = service.run(node, shutdown);
