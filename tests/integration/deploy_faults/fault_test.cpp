@@ -39,11 +39,11 @@ using testing::SimStack;
 using testing::wait_until;
 
 // The chains of the simulated robot as sim.yaml wires them (read as the drivers read them):
-// bus URL, motor ids, command timeout.
+// bus URL, motor ids with their master (feedback) ids, command timeout.
 struct Chain {
   std::string name;
   std::string bus;
-  std::set<uint32_t> ids;
+  std::map<uint32_t, uint32_t> master_by_motor;
   double command_timeout_s = 0.0;
 };
 
@@ -55,7 +55,7 @@ std::vector<Chain> chains_of_sim_config() {
     for (const auto& name : chains.keys()) {
       const motors::ChainConfig c = motors::read_chain_config(chains.child(name), name);
       Chain chain{name, c.bus_url, {}, c.command_timeout_s};
-      for (const auto& m : c.motors) chain.ids.insert(m.id);
+      for (const auto& m : c.motors) chain.master_by_motor[m.id] = m.master_id;
       out.push_back(chain);
     }
   }
@@ -72,7 +72,7 @@ class FaultTest : public ::testing::Test {
   void SetUp() override {
     chains_ = chains_of_sim_config();
     ASSERT_EQ(chains_.size(), 4U) << "torso, both arms and the neck";
-    for (const auto& c : chains_) watches_.push_back(std::make_unique<BusWatch>(c.bus, c.ids));
+    for (const auto& c : chains_) watches_.push_back(std::make_unique<BusWatch>(c.bus, c.master_by_motor));
     stack_ = std::make_unique<SimStack>(120.0, slow_restart_unit(), slow_restart_s());
     estop_ = std::make_unique<dds::Writer<msg::EStop>>(stack_->participant(), std::string(dds::topics::kEStop),
                                                       dds::QosProfile::kLatched);
@@ -309,16 +309,28 @@ TEST_F(FaultTest, AMotorErrorFailsItsChainFastWhileTheOthersHold) {
   ASSERT_NO_FATAL_FAILURE(wait_for_episode());
   std::size_t victim = 0;
   for (std::size_t i = 0; i < chains_.size(); ++i) victim = chains_[i].name == "arm_left" ? i : victim;
-  const uint32_t motor = *std::next(chains_[victim].ids.begin(), 2);
+  const uint32_t motor = std::next(chains_[victim].master_by_motor.begin(), 2)->first;
   // The simulated motor reports overcurrent in every reply from now on, as a real one would.
   const int64_t injected_ns = monotonic_ns();
   ASSERT_TRUE(stack_->send_to_unit("motor_sim@arm_left", "fault " + std::to_string(motor) + " overcurrent"));
+  std::optional<testing::FaultReply> fault;
+  ASSERT_TRUE(wait_until([&] { return (fault = watches_[victim]->first_fault_reply_after(injected_ns)).has_value(); }, 2.0,
+                         0.001)) << "motor " << motor << " never replied with the injected fault";
+  EXPECT_EQ(fault->motor_id, motor);
+  EXPECT_EQ(fault->state, static_cast<uint8_t>(can::dm::MotorState::kOverCurrent));
   std::optional<int64_t> damped;
-  ASSERT_TRUE(wait_until([&] { return (damped = watches_[victim]->all_damped_after(injected_ns)).has_value(); }, 2.0, 0.001))
-      << "arm_left was not damped after motor " << motor << " reported overcurrent";
-  const double after_ms = ns_to_s(*damped - injected_ns) * 1e3;
-  std::printf("arm_left damped %.2f ms after motor %u reported overcurrent\n", after_ms, motor);
-  EXPECT_LE(after_ms, 20.0) << "fail-fast: within a few 4 ms control periods";
+  ASSERT_TRUE(wait_until([&] { return (damped = watches_[victim]->all_damped_after(fault->receive_mono_ns)).has_value(); },
+                         2.0, 0.001)) << "arm_left was not damped after motor " << motor << " reported overcurrent";
+  // Fail-fast is counted in the chain's own control cycles, which a loaded machine stretches
+  // but does not add to. The chain confirms a fault in two consecutive replies (one corrupt
+  // frame does not stop the robot) and damps in the cycle after: at most the cycle in flight
+  // when the first fault reply arrived plus the confirming one run position control.
+  const std::size_t cycles = watches_[victim]->cycles_controlled_between(fault->receive_mono_ns, *damped);
+  const double after_ms = ns_to_s(*damped - fault->receive_mono_ns) * 1e3;
+  std::printf("arm_left damped %.2f ms (%zu position-control cycles) after motor %u's first overcurrent reply, "
+              "%.2f ms after the injection\n", after_ms, cycles, motor, ns_to_s(*damped - injected_ns) * 1e3);
+  EXPECT_LE(cycles, 2U) << "fail-fast: every motor of the chain damped in the cycle after the confirming reply";
+  EXPECT_LE(after_ms, 100.0) << "fail-fast: within 25 control periods even on a loaded machine";
   // Latched: still damped a while later; the other chains keep position control throughout.
   const int64_t check_ns = monotonic_ns();
   const int64_t until_ns = check_ns + s_to_ns(1.0);
