@@ -3,15 +3,17 @@
 # rig .3, intruder .4), each with a private /dev/shm, files from `./egomi security init`.
 # The authorised stack (robot: egomi_arm_driver on three egomi_motor_sim buses; rig:
 # egomi_camera_svc with a simulated head camera; gpu: a camera/head reader) runs on profile
-# egomi.secure, and intruders on the fourth host, one without credentials (egomi.lan) and one
-# with a self-made CA, try to read camera/head and to write joints/arm_left/command and
+# egomi.secure, started one process after another, and intruders on the fourth host (there
+# from before the stack), one without credentials (egomi.lan) and one with a self-made CA,
+# try to read camera/head and to write joints/arm_left/command and
 # system/estop. Checked: the authorised reader gets frames while the intruders get none, the
 # driver evaluates no intruder command and ignores the intruder's e-stop while the same
 # messages from an authorised writer reach it (counted on its health) and engage the e-stop;
 # the intruder host does reach the others over plain DDS (control); a host's role limits what
 # it may write (rig cannot create a joint command writer); missing key files stop a service
-# instead of falling back to no security; the stack keeps running (its shared memory in the
-# robot's private /dev/shm) and stops cleanly.
+# instead of falling back to no security, with Fast DDS's reason in their log; the stack
+# keeps running, nothing of it in the robot's /dev/shm (egomi.secure is UDP only), and stops
+# cleanly.
 # Usage: dds_netns_test.sh BIN_DIR SOURCE_DIR. Exit 77 (ctest: skipped) without root or tools.
 set -euo pipefail
 bin=$(cd "$1" && pwd)
@@ -64,27 +66,7 @@ EOF
 secure=(--domain "$domain" --log-level warn)
 plain=(--domain "$domain" --log-level warn --dds-profile egomi.lan)
 
-# 4. The authorised stack.
-motor_sims=()
-for chain in "11 1:DM6248,2:DM6248,3:DM6248,4:DM6248,5:DM8009,6:DM8009" \
-             "12 1:DM8009,2:DM8009,3:DM4340,4:DM4340,5:DM4310,6:DM4310,7:DM4310" \
-             "13 1:DM8009,2:DM8009,3:DM4340,4:DM4340,5:DM4310,6:DM4310,7:DM4310"; do
-  sec_start robot "motor_sim_${chain%% *}.log" env "$(as "$SEC_WORK/sec/robot")" "$bin/egomi_motor_sim" \
-    "${secure[@]}" --dds-profile egomi.secure --bus "udp:239.74.163.${chain%% *}:$bus_port" --motors "${chain#* }"
-  motor_sims+=("$SEC_LAST_PID")
-done
-sec_start robot arm_driver.log env "$(as "$SEC_WORK/sec/robot")" "$bin/egomi_arm_driver" "${secure[@]}" \
-  --config "$SEC_WORK/arm.yaml"
-arm_driver=$SEC_LAST_PID
-sec_start robot robot_echo.log env "$(as "$SEC_WORK/sec/robot")" "$bin/egomi_topic" "${secure[@]}" \
-  --dds-profile egomi.secure echo health joints/arm_left/state
-sec_start rig camera_svc.log env "$(as "$SEC_WORK/sec/rig")" "$bin/egomi_camera_svc" "${secure[@]}" \
-  --config "$SEC_WORK/camera.yaml"
-camera_svc=$SEC_LAST_PID
-sec_start gpu gpu_camera.log env "$(as "$SEC_WORK/sec/gpu")" "$bin/egomi_topic" "${secure[@]}" \
-  --dds-profile egomi.secure echo camera/head
-
-# 5. The intruders, from before the stack is up until the end of the read and write checks.
+# 4. The intruders, from before the stack is up until the end of the read and write checks.
 sec_start intruder intruder_plain_camera.log "$bin/egomi_topic" "${plain[@]}" echo camera/head
 intruder_plain_camera=$SEC_LAST_PID
 sec_start intruder intruder_forged_camera.log env "$(as "$SEC_WORK/forged/gpu")" "$bin/egomi_topic" \
@@ -107,17 +89,48 @@ intruder_writers+=("$SEC_LAST_PID")
 sec_start rig plain_control_pub.log "$bin/egomi_test_peer" "${plain[@]}" --publish EeState --topic plain/control
 sec_start intruder plain_control_check.log "$bin/egomi_test_peer" "${plain[@]}" --check EeState --topic plain/control
 
-frames() { sec_count "$1" '^\[camera/head\] seq='; }
-frames_at_least() { (($(frames "$1") >= $2)); }
-arm_health_has() { grep -E "^\[health\] arm_driver@.*$1" "$SEC_WORK/robot_echo.log" >/dev/null 2>&1; }
-sec_wait_for 90 "the authorised reader on gpu receives 5 camera/head frames" frames_at_least gpu_camera.log 5
-sec_wait_for 60 "arm_driver health on robot" arm_health_has ' ACTIVE '
-sec_wait_for 60 "joint states of the left arm" grep -q '^\[joints/arm_left/state\] seq=' "$SEC_WORK/robot_echo.log"
-sec_wait_for 30 "the control: plain DDS from rig reaches the intruder host" \
-  grep -q '^intact 20$' "$SEC_WORK/plain_control_check.log"
 for log in intruder_plain_command intruder_forged_command intruder_plain_estop intruder_forged_estop; do
   sec_wait_for 20 "$log publishing" grep -q '^publishing ' "$SEC_WORK/$log.log"
 done
+
+# 5. The authorised stack, one process after another, each once the one before it is up (its
+#    health seen on robot), as a host should start them under egomi.secure: docs/security.md,
+#    "Start order". The robot's echo first (up when it sees its own health), then each motor
+#    simulator, the arm driver (ACTIVE), the rig's camera and the gpu's reader.
+seen_on_robot() {  # SERVICE PID: a health report of that process reached the robot's echo
+  grep -qE "^\[health\] $1@[^ ]* pid=$2 " "$SEC_WORK/robot_echo.log" 2>/dev/null
+}
+arm_health_has() { grep -E "^\[health\] arm_driver@.*$1" "$SEC_WORK/robot_echo.log" >/dev/null 2>&1; }
+sec_start robot robot_echo.log env "$(as "$SEC_WORK/sec/robot")" "$bin/egomi_topic" "${secure[@]}" \
+  --dds-profile egomi.secure echo health joints/arm_left/state
+sec_wait_for 60 "the robot's echo up (its own health)" seen_on_robot topic_echo "$SEC_LAST_PID"
+motor_sims=()
+for chain in "11 1:DM6248,2:DM6248,3:DM6248,4:DM6248,5:DM8009,6:DM8009" \
+             "12 1:DM8009,2:DM8009,3:DM4340,4:DM4340,5:DM4310,6:DM4310,7:DM4310" \
+             "13 1:DM8009,2:DM8009,3:DM4340,4:DM4340,5:DM4310,6:DM4310,7:DM4310"; do
+  sec_start robot "motor_sim_${chain%% *}.log" env "$(as "$SEC_WORK/sec/robot")" "$bin/egomi_motor_sim" \
+    "${secure[@]}" --dds-profile egomi.secure --bus "udp:239.74.163.${chain%% *}:$bus_port" --motors "${chain#* }"
+  motor_sims+=("$SEC_LAST_PID")
+  sec_wait_for 60 "motor simulator ${chain%% *}'s health on robot" seen_on_robot motor_sim "$SEC_LAST_PID"
+done
+sec_start robot arm_driver.log env "$(as "$SEC_WORK/sec/robot")" "$bin/egomi_arm_driver" "${secure[@]}" \
+  --config "$SEC_WORK/arm.yaml"
+arm_driver=$SEC_LAST_PID
+sec_wait_for 60 "arm_driver health on robot" arm_health_has ' ACTIVE '
+sec_start rig camera_svc.log env "$(as "$SEC_WORK/sec/rig")" "$bin/egomi_camera_svc" "${secure[@]}" \
+  --config "$SEC_WORK/camera.yaml"
+camera_svc=$SEC_LAST_PID
+sec_wait_for 60 "camera_svc's health on robot" seen_on_robot camera_svc "$camera_svc"
+sec_start gpu gpu_camera.log env "$(as "$SEC_WORK/sec/gpu")" "$bin/egomi_topic" "${secure[@]}" \
+  --dds-profile egomi.secure echo camera/head
+sec_wait_for 60 "the gpu reader's health on robot" seen_on_robot topic_echo "$SEC_LAST_PID"
+
+frames() { sec_count "$1" '^\[camera/head\] seq='; }
+frames_at_least() { (($(frames "$1") >= $2)); }
+sec_wait_for 90 "the authorised reader on gpu receives 5 camera/head frames" frames_at_least gpu_camera.log 5
+sec_wait_for 60 "joint states of the left arm" grep -q '^\[joints/arm_left/state\] seq=' "$SEC_WORK/robot_echo.log"
+sec_wait_for 30 "the control: plain DDS from rig reaches the intruder host" \
+  grep -q '^intact 20$' "$SEC_WORK/plain_control_check.log"
 # The intruders have been at it since before the stack was up; watch on for at least 10 s and
 # 10 more authorised frames (ImageHd samples are 2.7 MB, best effort: a loaded machine drops some).
 base=$(frames gpu_camera.log)
@@ -169,6 +182,9 @@ sec_run gpu timeout 30 env "$(as "$SEC_WORK/broken")" "$bin/egomi_topic" "${secu
 ((rc == 1)) || sec_fail "a participant without its key: exit $rc, expected 1"
 grep -q 'could not create the DDS participant' "$SEC_WORK/broken.log" ||
   sec_fail "a participant without its key: no 'could not create the DDS participant' error"
+# Fast DDS's own reason, through the service's log (services/dds/fastdds_log.hpp).
+grep -qE "error \[topic_echo\] Fast DDS \[SECURITY\] .*$SEC_WORK/broken/key.pem" "$SEC_WORK/broken.log" ||
+  sec_fail "a participant without its key: Fast DDS's reason (the key file) is not in its log"
 echo "ok: a missing private key stops the service (exit 1), no fallback"
 
 # 9. The stack kept running, and stops cleanly.
@@ -177,8 +193,10 @@ sec_wait_for 60 "frames still flowing to the authorised reader" frames_at_least 
 for pid in "${motor_sims[@]}" "$arm_driver" "$camera_svc"; do
   sec_alive "$pid" || sec_fail "a stack process (pid $pid) died"
 done
-# The robot's processes talk over shared memory, in the robot's own /dev/shm (not the host's).
-(($(sec_run robot ls /dev/shm | grep -c '^fastrtps_') > 0)) || sec_fail "no Fast DDS segment in robot's private /dev/shm"
+# egomi.secure carries nothing over shared memory (docs/security.md, "Start order"): no Fast
+# DDS port segment in the robot's private /dev/shm although five secure processes share it.
+shm_segments=$(sec_run robot ls /dev/shm | grep -c '^fastrtps_' || true)
+((shm_segments == 0)) || sec_fail "egomi.secure used shared memory on robot: $(sec_run robot ls /dev/shm | tr '\n' ' ')"
 for pid in "$arm_driver" "$camera_svc" "${motor_sims[@]}"; do
   rc=0
   sec_stop "$pid" 10 || rc=$?

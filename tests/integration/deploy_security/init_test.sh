@@ -85,6 +85,9 @@ names = [q.get("profile_name") for q in prof.iterfind(".//f:participant", ns)]
 need({"egomi.localhost", "egomi.lan", "egomi.secure"} <= set(names), f"profiles: {names}")
 sec = [q for q in prof.iterfind(".//f:participant", ns) if q.get("profile_name") == "egomi.secure"][0]
 props = {q.find("f:name", ns).text: q.find("f:value", ns).text for q in sec.iterfind(".//f:property", ns)}
+transports = [t.text for t in sec.iterfind("f:rtps/f:userTransports/f:transport_id", ns)]
+need(transports == ["egomi.udp"], f"egomi.secure's transports are UDP only, no shared memory: {transports}")
+need(sec.find("f:rtps/f:useBuiltinTransports", ns).text == "false", "egomi.secure adds no builtin transport")
 need(props["dds.sec.auth.plugin"] == "builtin.PKI-DH", "auth plugin")
 need(props["dds.sec.access.plugin"] == "builtin.Access-Permissions", "access plugin")
 need(props["dds.sec.crypto.plugin"] == "builtin.AES-GCM-GMAC", "crypto plugin")
