@@ -91,8 +91,10 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
   service.add_options(app);
   if (const auto status = egomi::parse_command_line(app, argc, argv)) return *status;
   const std::string instance = common_options.section.empty() ? name : common_options.section;
+  spdlog::level::level_enum log_level{};
   try {
-    init_logging(instance, parse_log_level(common_options.log_level));
+    log_level = parse_log_level(common_options.log_level);
+    init_logging(instance, log_level);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "%s: --log-level: %s\n", name.c_str(), e.what());
     return 2;
@@ -125,7 +127,7 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
     return 0;
   }
 
-  const FastDdsLogRoute fastdds_log(parse_log_level(common_options.log_level));
+  const FastDdsLogRoute fastdds_log(log_level);
   try {
     Node node(options);
     const int rc = service.run(node, shutdown);
