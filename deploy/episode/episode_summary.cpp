@@ -67,6 +67,26 @@ Intervals intervals_of(const std::vector<int64_t>& times_ns, int64_t from_ns, in
   return out;
 }
 
+// Each arrival interval's distance from the period less the host timer's worst distance
+// over the same span (its wake-ups from the interval's start to one period past its end, as
+// a wake-up delayed by the same stall lands after it): the stack's share, interval by
+// interval. A host stall stretches both and cancels; a stalled control loop does not.
+std::vector<double> beyond_host(const Intervals& arrivals, const Intervals& host, double period_ms) {
+  std::vector<double> out;
+  std::size_t first = 0;
+  for (std::size_t k = 0; k < arrivals.t_s.size(); ++k) {
+    const double start_s = arrivals.t_s[k] - arrivals.interval_ms[k] * 1e-3;
+    const double end_s = arrivals.t_s[k] + period_ms * 1e-3;
+    while (first < host.t_s.size() && host.t_s[first] < start_s) ++first;
+    double host_ms = 0.0;
+    for (std::size_t j = first; j < host.t_s.size() && host.t_s[j] <= end_s; ++j) {
+      host_ms = std::max(host_ms, host.jitter_ms[j]);
+    }
+    out.push_back(std::max(0.0, arrivals.jitter_ms[k] - host_ms));
+  }
+  return out;
+}
+
 uint64_t increase(uint64_t before, uint64_t after) { return after >= before ? after - before : after; }
 
 void summarize_health(const RunLog& log, double health_lost_s, Summary& s) {
@@ -219,12 +239,13 @@ Summary summarize(const RunLog& log, const Demonstration& demo, const Thresholds
   std::vector<int64_t> arrivals_ns;
   for (const auto& t : log.targets) arrivals_ns.push_back(t.receive_mono_ns);
   Intervals control = intervals_of(arrivals_ns, log.start_mono_ns, log.end_mono_ns, period_ms);
+  const Intervals host = intervals_of(log.timer_probe_wake_mono_ns, log.start_mono_ns, log.end_mono_ns, period_ms);
+  s.control_jitter_beyond_host_ms = stats_of(beyond_host(control, host, period_ms));
+  s.host_timer_jitter_ms = stats_of(host.jitter_ms);
   s.control_interval_t_s = control.t_s;
   s.control_interval_series_ms = control.interval_ms;
   s.control_interval_ms = stats_of(std::move(control.interval_ms));
   s.control_jitter_ms = stats_of(std::move(control.jitter_ms));
-  s.host_timer_jitter_ms =
-      stats_of(intervals_of(log.timer_probe_wake_mono_ns, log.start_mono_ns, log.end_mono_ns, period_ms).jitter_ms);
 
   s.topics = log.topics;
   for (const auto& [topic, count] : log.topics) {
@@ -248,12 +269,10 @@ Summary summarize(const RunLog& log, const Demonstration& demo, const Thresholds
   add_check(s, "IK saturation, head solver", s.ik_seen ? s.ik_head_saturation : nan, th.ik_head_saturation_max_fraction, "");
   add_check(s, "inference latency p99", s.inference_window_p99_ms.empty() ? nan : s.inference_p99_ms,
             th.inference_latency_p99_max_ms, "ms");
-  // The stack's share of the jitter: what the host's own timer shows in the same run is the
-  // machine's, not the stack's (a shared, loaded machine stretches both alike).
+  // The stack's share of the jitter: what the host's own timer shows over the same span is
+  // the machine's, not the stack's (a shared, loaded machine stretches both alike).
   add_check(s, "control jitter p99, less the host's",
-            s.control_jitter_ms.n > 0 && s.host_timer_jitter_ms.n > 0
-                ? std::max(0.0, s.control_jitter_ms.p99 - s.host_timer_jitter_ms.p99)
-                : nan,
+            s.control_jitter_ms.n > 0 && s.host_timer_jitter_ms.n > 0 ? s.control_jitter_beyond_host_ms.p99 : nan,
             th.control_jitter_p99_max_ms, "ms");
   const double total = static_cast<double>(s.received + s.missing);
   add_check(s, "dropped messages", total > 0 ? static_cast<double>(s.missing) / total : nan, th.dropped_max_fraction, "");

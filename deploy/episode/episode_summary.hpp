@@ -79,6 +79,7 @@ struct Summary {
   Stats control_interval_ms;
   Stats control_jitter_ms;
   Stats host_timer_jitter_ms;           // the monitor's own timer at the same period, same run
+  Stats control_jitter_beyond_host_ms;  // per interval: its jitter less the host timer's over its span
   std::vector<double> control_interval_t_s, control_interval_series_ms;
   std::vector<LoopSummary> loops;
   uint64_t received = 0;

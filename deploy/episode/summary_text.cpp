@@ -94,6 +94,7 @@ nlohmann::json summary_json(const Summary& s) {
   j["control_interval_ms"] = stats_json(s.control_interval_ms);
   j["control_jitter_ms"] = stats_json(s.control_jitter_ms);
   j["host_timer_jitter_ms"] = stats_json(s.host_timer_jitter_ms);
+  j["control_jitter_beyond_host_ms"] = stats_json(s.control_jitter_beyond_host_ms);
   j["messages"] = {{"received", s.received}, {"dropped", s.missing}};
   for (const auto& [topic, c] : s.topics) j["topics"][topic] = {{"received", c.received}, {"dropped", c.missing}};
   j["rejected"] = s.rejected;
