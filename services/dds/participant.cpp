@@ -11,6 +11,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "services/core/share_dir.hpp"
 #include "services/dds/dds_error.hpp"
 
 namespace egomi::dds {
@@ -22,10 +23,7 @@ std::string default_profiles_file() {
   if (const char* env = std::getenv("EGOMI_DDS_PROFILES"); env != nullptr && *env != '\0') {
     return env;
   }
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) return "share/egomi/dds/egomi_profiles.xml";
-  return (exe.parent_path().parent_path() / "share/egomi/dds/egomi_profiles.xml").string();
+  return (share_dir() / "dds" / "egomi_profiles.xml").string();
 }
 
 namespace {
