@@ -1,7 +1,6 @@
 // RobotScene: scene YAML (strict, services/config), URDFs (urdfdom), chains and limits.
 #include "ik_svc/robot_scene.hpp"
 
-#include <unistd.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <array>
@@ -10,6 +9,7 @@
 #include <stdexcept>
 
 #include "services/config/config.hpp"
+#include "services/core/share_dir.hpp"
 
 namespace egomi::ik {
 namespace {
@@ -38,6 +38,23 @@ void fill_limits(const KinematicChain& chain, int first, int count, int out_offs
   }
 }
 
+template <std::size_t N>
+Eigen::VectorXd read_nominal(const config::Section& parent) {
+  const auto q = parent.require<std::array<double, N>>("q_nominal_rad", config::Range{-7.0, 7.0});
+  return Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(N));
+}
+
+void check_nominal(const config::Section& parent, const Eigen::VectorXd& q, const Eigen::VectorXd& lower,
+                   const Eigen::VectorXd& upper, const std::vector<std::string>& names) {
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    if (q[i] < lower[i] || q[i] > upper[i]) {
+      parent.fail("q_nominal_rad", names[static_cast<std::size_t>(i)] + " at " + std::to_string(q[i]) +
+                                       " rad is outside its limits [" + std::to_string(lower[i]) + ", " +
+                                       std::to_string(upper[i]) + "]");
+    }
+  }
+}
+
 }  // namespace
 
 std::shared_ptr<urdf::ModelInterface> load_urdf(const std::filesystem::path& path) {
@@ -57,14 +74,7 @@ Eigen::Isometry3d pose_from_xyz_rpy(const Eigen::Vector3d& xyz, const Eigen::Vec
   return pose_from_urdf(pose);
 }
 
-std::filesystem::path RobotScene::default_scene_path() {
-  std::array<char, 4096> buffer{};
-  const ssize_t n = ::readlink("/proc/self/exe", buffer.data(), buffer.size() - 1);
-  const std::filesystem::path exe_dir =
-      n > 0 ? std::filesystem::path(std::string(buffer.data(), static_cast<std::size_t>(n))).parent_path()
-            : std::filesystem::current_path();
-  return exe_dir / ".." / "share" / "egomi" / "robot" / "egomi_scene.yaml";
-}
+std::filesystem::path RobotScene::default_scene_path() { return share_dir() / "robot" / "egomi_scene.yaml"; }
 
 RobotScene RobotScene::load(const std::filesystem::path& scene_yaml) {
   const config::ConfigFile file = config::ConfigFile::load(scene_yaml);
@@ -80,6 +90,7 @@ RobotScene RobotScene::load(const std::filesystem::path& scene_yaml) {
   const std::string right_flange = body.require<std::string>("right_flange_link");
   const Eigen::Isometry3d X_FT_left = read_pose(body, "X_FT_left");
   const Eigen::Isometry3d X_FT_right = read_pose(body, "X_FT_right");
+  scene.body_nominal_ = read_nominal<kBodyDof>(body);
 
   const config::Section neck = file.section("neck");
   scene.neck_model_ = load_urdf(dir / neck.require<std::string>("urdf"));
@@ -88,6 +99,7 @@ RobotScene RobotScene::load(const std::filesystem::path& scene_yaml) {
   const std::string mount_link = neck.require<std::string>("mount_link");
   scene.X_TN_ = read_pose(neck, "X_TN");
   const Eigen::Isometry3d X_FC = read_pose(neck, "X_FC");
+  scene.neck_nominal_ = read_nominal<kNeckDof>(neck);
   file.finish();
 
   const KinematicChain torso(*scene.body_model_, root, torso_tip);
@@ -131,6 +143,11 @@ RobotScene RobotScene::load(const std::filesystem::path& scene_yaml) {
   scene.neck_upper_.resize(kNeckDof);
   scene.neck_velocity_.resize(kNeckDof);
   fill_limits(*scene.neck_, 0, kNeckDof, 0, scene.neck_lower_, scene.neck_upper_, scene.neck_velocity_);
+  std::vector<std::string> body_names = scene.torso_names_;
+  body_names.insert(body_names.end(), scene.left_names_.begin(), scene.left_names_.end());
+  body_names.insert(body_names.end(), scene.right_names_.begin(), scene.right_names_.end());
+  check_nominal(body, scene.body_nominal_, scene.body_lower_, scene.body_upper_, body_names);
+  check_nominal(neck, scene.neck_nominal_, scene.neck_lower_, scene.neck_upper_, scene.neck_names_);
   return scene;
 }
 

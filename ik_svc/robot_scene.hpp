@@ -66,6 +66,10 @@ class RobotScene {
   const Eigen::VectorXd& neck_lower() const { return neck_lower_; }
   const Eigen::VectorXd& neck_upper() const { return neck_upper_; }
   const Eigen::VectorXd& neck_velocity() const { return neck_velocity_; }
+  /// Nominal postures (scene `body.q_nominal_rad`, `neck.q_nominal_rad`): the rest posture
+  /// of the solvers and the pose the robot starts and homes at. Inside the limits (checked).
+  const Eigen::VectorXd& body_nominal() const { return body_nominal_; }
+  const Eigen::VectorXd& neck_nominal() const { return neck_nominal_; }
 
   /// The 13 chain joints of one side, gathered from body q (20).
   static Eigen::VectorXd side_q(const Eigen::VectorXd& q_body, bool left);
@@ -86,6 +90,7 @@ class RobotScene {
   std::vector<std::string> torso_names_, left_names_, right_names_, neck_names_;
   Eigen::VectorXd body_lower_, body_upper_, body_velocity_;
   Eigen::VectorXd neck_lower_, neck_upper_, neck_velocity_;
+  Eigen::VectorXd body_nominal_, neck_nominal_;
 };
 
 }  // namespace egomi::ik

@@ -10,6 +10,10 @@ body:
   # TCP on each flange (X_FT): Robotiq 2F-85 fingertip centre below the flange (calibrate).
   X_FT_left: {xyz: [0.0, 0.0, -0.17], rpy: [0.0, 0.0, 0.0]}
   X_FT_right: {xyz: [0.0, 0.0, -0.17], rpy: [0.0, 0.0, 0.0]}
+  # Nominal posture (rad, body order: torso 0-5, left arm 6-12, right arm 13-19): the
+  # RBY1's zero pose, torso upright and arms hanging. The motor simulators start here and
+  # arm_driver homes here (docs/ik_svc.md "The neck's mount and nominal posture").
+  q_nominal_rad: [0, 0, 0, 0, 0, 0,  0, 0, 0, 0, 0, 0, 0,  0, 0, 0, 0, 0, 0, 0]
 neck:
   urdf: egomi_yam_neck.urdf
   root_link: neck_base
@@ -17,9 +21,16 @@ neck:
   # Neck base on a torso link (X_TN, T = mount_link of the body).
   mount_link: torso_link_5
   X_TN: {xyz: [0.022, 0.0, 0.12], rpy: [0.0, 0.0, 0.0]}
-  # Head camera on the neck flange (X_FC, the paper's T_head->cam). The camera looks along the
-  # flange's z axis; C is the head frame H of the 29-D vector (docs/architecture.md): x along
-  # the optical axis, y left, z up in the image, as the VR head pose after openxr_to_robot and
-  # the simulated camera's view. rpy (0, -pi/2, 0): x_C = z_F, y_C = y_F, z_C = -x_F, which
-  # makes the image upright with the neck at its zero pose.
-  X_FC: {xyz: [0.0, 0.0, 0.03], rpy: [0.0, -1.5707963267948966, 0.0]}
+  # Head camera on the neck flange (X_FC, the paper's T_head->cam). C is the head frame H of
+  # the 29-D vector (docs/architecture.md): x along the optical axis, y left, z up in the
+  # image, as the VR head pose after openxr_to_robot and the simulated camera's view.
+  # rpy (0, 0, pi): x_C = -x_F, y_C = -y_F, z_C = z_F. The camera looks out perpendicular to
+  # the last joint (neck_5, axis -z_F), so at the nominal posture neck_5 is the pan axis
+  # (vertical) and the camera looks forward, upright, with no link in its field of view; the
+  # mount sits 3 cm behind and 3 cm below the flange centre (docs/ik_svc.md says why this
+  # mount, and what it means for the ZED's image orientation).
+  X_FC: {xyz: [-0.03, 0.0, -0.03], rpy: [0.0, 0.0, 3.141592653589793]}
+  # Nominal posture (rad, neck_0..5): the neck's rest and start pose, >= 0.9 rad from every
+  # limit on the joints that carry the envelope and well conditioned. ik_svc's head rest
+  # posture; the neck simulator starts here and neck_driver homes here.
+  q_nominal_rad: [0.0, 2.2, 0.9, -0.271, 0.0, 0.0]

@@ -12,3 +12,4 @@ egomi_add_test(NAME ik_robot_scene_test SOURCES robot_scene_test.cpp LIBS egomi_
 egomi_add_test(NAME ik_solver_test SOURCES ik_solver_test.cpp LIBS egomi_ik LABEL unit TIMEOUT 300)
 egomi_add_test(NAME ik_target_guard_test SOURCES target_guard_test.cpp LIBS egomi_ik LABEL unit)
 egomi_add_test(NAME ik_joint_jump_guard_test SOURCES joint_jump_guard_test.cpp LIBS egomi_ik LABEL unit)
+egomi_add_test(NAME ik_head_mount_test SOURCES head_mount_test.cpp LIBS egomi_ik LABEL unit)

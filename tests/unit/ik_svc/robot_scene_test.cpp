@@ -51,12 +51,13 @@ TEST(RobotSceneTest, NeckBaseFollowsTheTorsoThroughTheMount) {
                                                 "neck_base", "neck_flange")
                                      .forward_kinematics(q_neck);
   const Eigen::Isometry3d X_WC = scene.X_WC(q_torso, q_neck);
-  EXPECT_LE(((X_WN * X_NF * pose_from_xyz_rpy({0, 0, 0.03}, {0, -M_PI / 2, 0})).matrix() - X_WC.matrix())
+  EXPECT_LE(((X_WN * X_NF * pose_from_xyz_rpy({-0.03, 0, -0.03}, {0, 0, M_PI})).matrix() - X_WC.matrix())
                 .cwiseAbs().maxCoeff(), 1e-12);
-  // The head frame's convention (x forward along the optical axis = the flange's z, z up).
+  // The head frame's convention: the optical axis x is the flange's -x (perpendicular to the
+  // last joint's axis -z_F), z up in the image is the flange's z.
   const Eigen::Matrix3d R_FC = (X_NF.inverse() * X_WN.inverse() * X_WC).linear();
-  EXPECT_LE((R_FC.col(0) - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
-  EXPECT_LE((R_FC.col(2) + Eigen::Vector3d::UnitX()).norm(), 1e-12);
+  EXPECT_LE((R_FC.col(0) + Eigen::Vector3d::UnitX()).norm(), 1e-12);
+  EXPECT_LE((R_FC.col(2) - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
 }
 
 // A scene file `name` holding `text` beside copies of the shipped URDFs, in `dir`.
@@ -99,6 +100,20 @@ TEST(RobotSceneTest, AMissingLinkIsAnError) {
   std::string text = shipped_scene_text();
   text.replace(text.find("left_flange_link: left_arm_flange"), 33, "left_flange_link: nowhere");
   EXPECT_THROW(RobotScene::load(write_scene(dir, "missing.yaml", text)), std::invalid_argument);
+}
+
+TEST(RobotSceneTest, ANominalPostureOutsideTheLimitsIsAConfigErrorNamingTheJoint) {
+  const testing::TempDir dir("egomi-ik-scene");
+  std::string text = shipped_scene_text();
+  const std::string shipped = "q_nominal_rad: [0.0, 2.2,";
+  text.replace(text.find(shipped), shipped.size(), "q_nominal_rad: [0.0, -0.5,");
+  try {
+    RobotScene::load(write_scene(dir, "nominal.yaml", text));
+    FAIL() << "expected a ConfigError";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("q_nominal_rad"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("neck_1"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
