@@ -1,9 +1,11 @@
-# egomi_math: SE(3) helpers, rot6d, the 29-D end-effector vector, relative model input and
-# action chunks, VR-to-base alignment and the weighted SE(3) mean. Pure math, no I/O.
+# egomi_math: SE(3) helpers, rot6d, the 29-D end-effector vector and its twist, relative
+# model input and action chunks, VR-to-base alignment and the weighted SE(3) mean. Pure
+# math, no I/O.
 add_library(egomi_math STATIC
   se3.cpp
   rot6d.cpp
   ee_vector.cpp
+  ee_twist.cpp
   relative.cpp
   vr_alignment.cpp
   weighted_mean.cpp)
