@@ -24,7 +24,8 @@ set_target_properties(egomi_gateway_protocol PROPERTIES POSITION_INDEPENDENT_COD
 egomi_warnings(egomi_gateway_protocol)
 
 # Network and image pieces.
-add_library(egomi_gateway STATIC backoff.cpp openpi_client.cpp image_preprocessor.cpp gateway_config.cpp replay_server.cpp)
+add_library(egomi_gateway STATIC backoff.cpp openpi_client.cpp image_preprocessor.cpp gateway_config.cpp replay_server.cpp
+  robot_readiness.cpp)
 target_include_directories(egomi_gateway PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(egomi_gateway PUBLIC egomi_gateway_protocol Boost::boost OpenSSL::SSL OpenSSL::Crypto
   egomi_opencv egomi_config egomi_core Threads::Threads)

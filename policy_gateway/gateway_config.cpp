@@ -64,6 +64,9 @@ GatewayConfig read_gateway_config(const config::Section& s) {
   const config::Section grip = s.optional_child("gripper");
   c.gripper_speed = static_cast<float>(grip.get<double>("speed", 0.5, Range{0.0, 1.0}));
   c.gripper_force = static_cast<float>(grip.get<double>("force", 0.5, Range{0.0, 1.0}));
+  const config::Section robot = s.optional_child("robot");
+  c.wait_for_home = robot.get<std::vector<std::string>>("wait_for_home", c.wait_for_home);
+  c.health_timeout_s = robot.get<double>("health_timeout_s", c.health_timeout_s, Range{0.1, 60.0});
   return c;
 }
 

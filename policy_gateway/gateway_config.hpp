@@ -28,6 +28,9 @@
 // | control.rate_hz                       | 25                     | target/ee rate                   |
 // | inference.max_rate_hz                 | 0                      | 0: send as soon as a reply came  |
 // | gripper.speed / gripper.force         | 0.5 / 0.5              | GripperCommand fields            |
+// | robot.wait_for_home                   | [arm_driver, neck_driver] | no observation before these  |
+// |                                       |                        | report ACTIVE (homed) on health  |
+// | robot.health_timeout_s                | 3.0                    | older health: not ready again    |
 #pragma once
 
 #include <string>
@@ -58,6 +61,8 @@ struct GatewayConfig {
   std::vector<std::string> keyframe_keys;
   double max_skew_s = 0.1;
   double max_age_s = 0.5;
+  std::vector<std::string> wait_for_home{"arm_driver", "neck_driver"};
+  double health_timeout_s = 3.0;
   int horizon = 40;
   int dim = 29;
   double dt_s = 0.04;

@@ -10,6 +10,7 @@
 
 #include "egomi_msgs/EndEffector.h"
 #include "egomi_msgs/Gripper.h"
+#include "egomi_msgs/Health.h"
 #include "egomi_msgs/Image.h"
 #include "egomi_msgs/Prompt.h"
 #include "egomi_msgs/Sparks.h"
@@ -113,6 +114,7 @@ void PolicyGatewayService::inference_loop(dds::Node& node, ShutdownSignal& shutd
   OpenpiClient client(config_.client);
   Backoff backoff(config_.backoff_initial_s, config_.backoff_max_s);
   bool ever_connected = false;
+  std::string waiting_logged;  // the services last reported as not home, "" when home
   uint64_t last_state_seq = 0;
   int64_t last_send_mono_ns = 0;
   msgpack::sbuffer request;
@@ -151,6 +153,22 @@ void PolicyGatewayService::inference_loop(dds::Node& node, ShutdownSignal& shutd
     if (config_.max_inference_rate_hz > 0.0) {
       const double left_s = 1.0 / config_.max_inference_rate_hz - ns_to_s(monotonic_ns() - last_send_mono_ns);
       if (left_s > 0.0 && shutdown.wait_for(left_s)) break;
+    }
+    const int64_t now_mono_ns = monotonic_ns();
+    if (!readiness_->ready(now_mono_ns)) {
+      const std::string waiting = readiness_->waiting_for(now_mono_ns);
+      if (waiting != waiting_logged) {
+        spdlog::info("not sending observations: waiting for {} to be home (ACTIVE on health)", waiting);
+        health.set_message("waiting for " + waiting + " to be home");
+        waiting_logged = waiting;
+      }
+      shutdown.wait_for(0.05);
+      continue;
+    }
+    if (!waiting_logged.empty()) {
+      spdlog::info("the robot is home: sending observations");
+      health.set_message("");
+      waiting_logged.clear();
     }
     math::EeVector state_W;
     int64_t state_stamp_ns = 0;
@@ -272,6 +290,8 @@ void PolicyGatewayService::control_loop(dds::Node& node, ShutdownSignal& shutdow
       try {
         const math::EeVector v = math::pack_ee(r.target_W, config_.layout);
         std::memcpy(msg.ee().data(), v.data(), sizeof(double) * math::kEeDim);
+        const auto twist = math::pack_twist(r.twist_W);
+        std::copy(twist.begin(), twist.end(), msg.twist_W().begin());
         if (!target_writer->write(msg)) node.health().errors().count("write_failed");
         const auto grip = [&](auto& writer, double closure) {
           egomi::msg::GripperCommand g;
@@ -299,6 +319,12 @@ void PolicyGatewayService::control_loop(dds::Node& node, ShutdownSignal& shutdow
 
 int PolicyGatewayService::run(dds::Node& node, ShutdownSignal& shutdown) {
   ensembler_.emplace(config_.ensemble);
+  readiness_.emplace(config_.wait_for_home, config_.health_timeout_s);
+  auto health_reader = node.reader<egomi::msg::Health>(
+      std::string(dds::topics::kHealth), dds::QosProfile::kSensor,
+      [this](const egomi::msg::Health& h, const dds::SampleMeta&) {
+        readiness_->update(h.service().to_string(), h.state() == egomi::msg::LIFECYCLE_ACTIVE, monotonic_ns());
+      });
   prompt_ = config_.prompt;
   const auto make_slot = [&](const std::string& key) {
     auto slot = std::make_unique<ImageSlot>();

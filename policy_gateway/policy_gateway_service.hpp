@@ -26,6 +26,7 @@
 
 #include "policy_gateway/gateway_config.hpp"
 #include "policy_gateway/image_preprocessor.hpp"
+#include "policy_gateway/robot_readiness.hpp"
 #include "policy_gateway/temporal_ensembler.hpp"
 #include "services/dds/service_main.hpp"
 #include "services/math/ee_vector.hpp"
@@ -68,6 +69,7 @@ class PolicyGatewayService final : public dds::Service {
   std::string prompt_;  // observation.prompt until a policy/prompt sample arrives
   std::mutex ensembler_mutex_;
   std::optional<TemporalEnsembler> ensembler_;
+  std::optional<RobotReadiness> readiness_;
 };
 
 }  // namespace egomi::gateway

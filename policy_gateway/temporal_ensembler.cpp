@@ -46,14 +46,16 @@ EeSample TemporalEnsembler::blend_pair(const EeSample& old_s, const EeSample& ne
   return out;
 }
 
-bool TemporalEnsembler::ensemble(int64_t t_ns, TickResult& out) {
-  // Drop chunks whose every action is in the past.
+void TemporalEnsembler::drop_past(int64_t t_ns) {
   while (!chunks_.empty()) {
     const ActionChunk& c = chunks_.front();
     const int64_t last_ns = c.t0_ns + static_cast<int64_t>(c.samples_W.size() - 1) * c.dt_ns;
     if (last_ns + c.dt_ns / 2 >= t_ns) break;
     chunks_.pop_front();
   }
+}
+
+bool TemporalEnsembler::ensemble(int64_t t_ns, TickResult& out) {
   contributors_.clear();
   int64_t newest_obs_ns = 0;
   for (const ActionChunk& c : chunks_) {
@@ -110,7 +112,15 @@ bool TemporalEnsembler::ensemble(int64_t t_ns, TickResult& out) {
 
 TickResult TemporalEnsembler::tick(int64_t t_ns, const std::optional<EeSample>& measured_W) {
   TickResult out;
+  drop_past(t_ns);
   if (ensemble(t_ns, out)) {
+    const int64_t dt_ns = chunks_.back().dt_ns;
+    const uint64_t degenerate_before = degenerate_means_;
+    TickResult next;
+    if (ensemble(t_ns + dt_ns, next)) {
+      out.twist_W = math::twist_between(out.target_W, next.target_W, static_cast<double>(dt_ns) * 1e-9);
+    }
+    degenerate_means_ = degenerate_before;  // counted once per tick, for the published target
     out.status = TickStatus::kOk;
     starved_ = false;
     hold_W_.reset();
@@ -124,6 +134,7 @@ TickResult TemporalEnsembler::tick(int64_t t_ns, const std::optional<EeSample>& 
   }
   out = *last_;
   out.contributing_chunks = 0;
+  out.twist_W = math::EeTwist{};
   if (static_cast<double>(t_ns - starved_since_ns_) * 1e-9 > options_.hold_after_s) {
     if (!hold_W_) hold_W_ = measured_W ? *measured_W : last_->target_W;
     out.target_W = *hold_W_;

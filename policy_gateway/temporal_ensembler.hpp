@@ -12,6 +12,11 @@
 // rotations), grippers linearly. Actions for times already past are never used: chunks
 // whose last action is past are dropped, and a chunk only contributes the step for t.
 //
+// The tick also gives the target's twist (services/math/ee_twist.hpp): the constant rate that
+// carries the ensembled target at t onto the ensembled target at t + dt over the same chunks,
+// so ik_svc can solve for where the target will be (latency compensation). Zero when nothing
+// covers t + dt, while starved and while holding.
+//
 // Before the first chunk: kNoTarget (nothing to publish). When no chunk covers t: the last
 // target is held and the tick is kStarved; once starved for longer than hold_after_s, the
 // output switches to kHold and holds the measured sample given to tick() at that moment.
@@ -26,6 +31,7 @@
 #include <optional>
 #include <vector>
 
+#include "services/math/ee_twist.hpp"
 #include "services/math/ee_vector.hpp"
 
 namespace egomi::gateway {
@@ -52,6 +58,7 @@ enum class TickStatus { kNoTarget, kOk, kStarved, kHold };
 struct TickResult {
   TickStatus status = TickStatus::kNoTarget;
   math::EeSample target_W;
+  math::EeTwist twist_W;             // d/dt of target_W (zero when unknown)
   int contributing_chunks = 0;
   int64_t observation_stamp_ns = 0;  // newest observation that contributed (or held)
 };
@@ -70,6 +77,7 @@ class TemporalEnsembler {
   const EnsemblerOptions& options() const { return options_; }
 
  private:
+  void drop_past(int64_t t_ns);
   bool ensemble(int64_t t_ns, TickResult& out);
   math::EeSample blend_pair(const math::EeSample& old_s, const math::EeSample& new_s);
 

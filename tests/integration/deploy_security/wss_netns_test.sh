@@ -93,6 +93,7 @@ expect_failure plain_port 'connect_failed|refused' "$key" "$SEC_WORK/sec/robot/t
 cat >"$SEC_WORK/gateway.yaml" <<EOF
 common: {dds: {participant_profile: egomi.localhost}}
 policy_gateway:
+  robot: {wait_for_home: []}   # no drivers in this test
   server:
     url: "wss://10.77.0.2:8443"
     api_key: "$key"

@@ -149,6 +149,7 @@ std::string write_config(const std::string& port, const std::string& extra = "")
                          "  server:\n    url: ws://127.0.0.1:" << port << "\n"
                          "    receive_timeout_s: 0.5\n    connect_timeout_s: 0.5\n"
                          "    backoff_initial_s: 0.05\n    backoff_max_s: 0.2\n"
+                         "  robot: {wait_for_home: []}\n"  // no drivers in this test: nothing to wait for
                          "  observation:\n    camera_keys: {head: cam_high, wrist_left: '', wrist_right: ''}\n"
                          "    max_skew_s: 0.05\n"
                       << extra;
@@ -508,6 +509,7 @@ std::string write_assembly_config(const std::string& port) {
                          "  server:\n    url: ws://127.0.0.1:" << port << "\n"
                          "    receive_timeout_s: 0.5\n    connect_timeout_s: 0.5\n"
                          "    backoff_initial_s: 0.05\n    backoff_max_s: 0.2\n"
+                         "  robot: {wait_for_home: []}\n"  // no drivers in this test: nothing to wait for
                          "  observation:\n"
                          "    camera_keys: {head: cam_high, wrist_left: cam_left_wrist, wrist_right: cam_right_wrist}\n"
                          "    keyframe_keys: [keyframe_0, keyframe_1]\n"

@@ -6,6 +6,10 @@ egomi_add_test(NAME gateway_ensembler_test SOURCES ensembler_test.cpp
   LIBS egomi_gateway_protocol LABEL unit)
 egomi_add_test(NAME gateway_image_config_test SOURCES image_config_test.cpp
   LIBS egomi_gateway LABEL unit)
+egomi_add_test(NAME gateway_synthetic_episode_test SOURCES synthetic_episode_test.cpp
+  LIBS egomi_gateway_protocol LABEL unit)
+egomi_add_test(NAME gateway_robot_readiness_test SOURCES robot_readiness_test.cpp
+  LIBS egomi_gateway LABEL unit)
 
 # Fuzz target of the response decoder: libFuzzer needs clang (the project builds with g++),
 # so it is compiled by a custom command and run for 60 s by ctest (label fuzz).

@@ -198,6 +198,34 @@ TEST(EnsemblerTest, StarvedHoldsLastTargetThenCommandsHold) {
   EXPECT_EQ(ens.tick(7 * kDt, measured).status, TickStatus::kOk);
 }
 
+TEST(EnsemblerTest, TheTwistIsTheRateOfTheEnsembledTarget) {
+  // One chunk: the head yaws at 1.5 rad/s and the left hand rises at 0.2 m/s.
+  ActionChunk c;
+  for (int k = 0; k < 5; ++k) {
+    EeSample s;
+    s.X_WH.linear() = math::yaw_rotation(1.5 * 0.04 * k);
+    s.X_WL.translation().z() = 0.2 * 0.04 * k;
+    c.samples_W.push_back(s);
+  }
+  TemporalEnsembler ens(EnsemblerOptions{});
+  ens.add(c);
+  TickResult r = ens.tick(kDt, std::nullopt);
+  ASSERT_EQ(r.status, TickStatus::kOk);
+  EXPECT_NEAR(r.twist_W.V_W[2][2], 1.5, 1e-9);                     // w_H about z
+  EXPECT_NEAR(r.twist_W.V_W[2].head<2>().norm(), 0.0, 1e-9);
+  EXPECT_NEAR(r.twist_W.V_W[0][5], 0.2, 1e-9);                     // v_L along z
+  EXPECT_NEAR(r.twist_W.V_W[1].norm(), 0.0, 1e-12);                // the right hand is still
+  // The last action: nothing covers the next step, so no rate is claimed.
+  r = ens.tick(4 * kDt, std::nullopt);
+  ASSERT_EQ(r.status, TickStatus::kOk);
+  EXPECT_EQ(r.twist_W.V_W[2].norm(), 0.0);
+  // Starved: the held target does not move.
+  r = ens.tick(5 * kDt, std::nullopt);
+  ASSERT_EQ(r.status, TickStatus::kStarved);
+  EXPECT_EQ(r.twist_W.V_W[2].norm(), 0.0);
+  EXPECT_EQ(r.twist_W.V_W[0].norm(), 0.0);
+}
+
 TEST(EnsemblerTest, DegenerateMeanFallsBackToNewest) {
   EnsemblerOptions options;
   options.act_m = 0.0;
