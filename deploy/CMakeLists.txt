@@ -4,6 +4,9 @@ set(EGOMI_DDS_PROFILES_SRC ${CMAKE_CURRENT_SOURCE_DIR}/dds/egomi_profiles.xml)
 configure_file(${EGOMI_DDS_PROFILES_SRC} ${EGOMI_SHARE_DIR}/dds/egomi_profiles.xml COPYONLY)
 install(FILES ${EGOMI_DDS_PROFILES_SRC} DESTINATION ${CMAKE_INSTALL_DATADIR}/egomi/dds)
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/egomi/config)
+# The neck driver's file in the build tree's share/ too: ik_svc reads the neck's rate limits
+# from it when its own configuration names no driver file (docs/ik_svc.md).
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/config/neck_driver.yaml ${EGOMI_SHARE_DIR}/config/neck_driver.yaml COPYONLY)
 
 # Components' ./egomi commands, for the installed front-end.
 file(GLOB egomi_command_plugins ${PROJECT_SOURCE_DIR}/*/egomi-commands.bash)

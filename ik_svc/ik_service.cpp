@@ -9,8 +9,11 @@
 #include "ik_svc/body_solver.hpp"
 #include "ik_svc/head_solver.hpp"
 #include "ik_svc/joint_jump_guard.hpp"
+#include "services/config/config_file.hpp"
 #include "services/core/clock.hpp"
+#include "services/core/share_dir.hpp"
 #include "services/dds/topics.hpp"
+#include "services/motors/chain_config.hpp"
 
 namespace egomi::ik {
 namespace {
@@ -30,21 +33,69 @@ msg::JointCommand make_command(const Eigen::VectorXd& q, int first, int count, i
 
 }  // namespace
 
-IkService::SolverConfig IkService::read_solver(const config::Section& s, double default_budget_s) {
+IkService::SolverConfig IkService::read_solver(const config::Section& s, const SolverConfig& defaults) {
   using config::Range;
   SolverConfig c;
-  c.w_position = s.get<double>("w_position", 50.0, Range::non_negative());
-  c.w_rotation = s.get<double>("w_rotation", 10.0, Range::non_negative());
+  c.w_position = s.get<double>("w_position", defaults.w_position, Range::non_negative());
+  c.w_rotation = s.get<double>("w_rotation", defaults.w_rotation, Range::non_negative());
+  c.lead_s = s.get<double>("lead_s", defaults.lead_s, Range{0.0, 0.2});
   c.options.w_rest = s.get<double>("w_rest", 0.01, Range::non_negative());
   c.options.w_smooth = s.get<double>("w_smooth", 0.1, Range::non_negative());
   c.options.limit_margin_rad = s.get<double>("limit_margin_rad", 0.02, Range{0.0, 0.5});
-  c.options.time_budget_s = s.get<double>("time_budget_s", default_budget_s, Range{1e-5, 0.1});
+  c.options.time_budget_s = s.get<double>("time_budget_s", defaults.options.time_budget_s, Range{1e-5, 0.1});
   c.options.max_evaluations = s.get<int>("max_evaluations", 300, Range{1, 100000});
   c.options.algorithm = s.one_of("algorithm", {"lbfgs", "slsqp"}, "lbfgs") == "slsqp"
                             ? IkAlgorithm::kSlsqp : IkAlgorithm::kLbfgs;
   c.options.tolerance_position_m = s.get<double>("tolerance_position_m", 1e-3, Range::positive());
   c.options.tolerance_rotation_rad = s.get<double>("tolerance_rotation_rad", 1e-2, Range::positive());
   return c;
+}
+
+void IkService::read_neck_rate_limits(const config::Section& head) {
+  // One source for the neck's rate limits: the neck driver's chain, so the solver never
+  // plans a motion the driver's interpolator would cut (docs/ik_svc.md).
+  std::string path = head.get<std::string>("driver_config", "");
+  const std::string section_name = head.get<std::string>("driver_section", "neck_driver");
+  const std::string chain_name = head.get<std::string>("driver_chain", "neck");
+  if (path.empty()) {
+    // This config file's own driver section (sim.yaml), else the driver's file beside it
+    // (/etc/egomi/neck_driver.yaml on the robot), else the shipped one.
+    const std::filesystem::path own(head.file());
+    const auto has_section = [&](const std::filesystem::path& file) {
+      if (!std::filesystem::is_regular_file(file)) return false;
+      const auto names = config::ConfigFile::load(file).section_names();
+      return std::find(names.begin(), names.end(), section_name) != names.end();
+    };
+    const std::filesystem::path beside = own.parent_path() / (section_name + ".yaml");
+    const std::filesystem::path shipped = share_dir() / "config" / (section_name + ".yaml");
+    const bool own_file = std::filesystem::is_regular_file(own);  // not so without --config
+    path = has_section(own) ? own.string() : own_file && has_section(beside) ? beside.string() : shipped.string();
+  }
+  if (!std::filesystem::is_regular_file(path)) {
+    head.fail("driver_config", "no neck driver configuration at " + path +
+                                   " (the head solver takes the neck's velocity and acceleration limits from it)");
+  }
+  spdlog::info("ik_svc: the neck's velocity and acceleration limits from {} ({}.chains.{})", path, section_name,
+               chain_name);
+  try {
+    const config::ConfigFile driver = config::ConfigFile::load(path);
+    const motors::ChainConfig chain =
+        motors::read_chain_config(driver.section(section_name).child("chains").child(chain_name), chain_name);
+    const std::vector<std::string>& names = scene_->joint_names("neck");
+    neck_velocity_rad_s_.resize(kNeckDof);
+    neck_acceleration_rad_s2_.resize(kNeckDof);
+    for (int i = 0; i < kNeckDof; ++i) {
+      const auto it = std::find_if(chain.motors.begin(), chain.motors.end(),
+                                   [&](const motors::MotorConfig& m) { return m.joint == names[static_cast<std::size_t>(i)]; });
+      if (it == chain.motors.end()) {
+        head.fail("driver_config", path + ": chain '" + chain_name + "' has no joint " + names[static_cast<std::size_t>(i)]);
+      }
+      neck_velocity_rad_s_[i] = it->max_velocity_rad_s;
+      neck_acceleration_rad_s2_[i] = it->max_acceleration_rad_s2;
+    }
+  } catch (const config::ConfigError& e) {
+    head.fail("driver_config", e.what());
+  }
 }
 
 void IkService::configure(const config::Section& section) {
@@ -56,10 +107,21 @@ void IkService::configure(const config::Section& section) {
   const double min_z_m = section.get<double>("min_z_m", -0.2, Range{-10.0, 10.0});
   joint_jump_rad_ = section.get<double>("joint_jump_rad", 0.3, Range::positive());
   target_timeout_s_ = section.get<double>("target_timeout_s", 0.15, Range::positive());
+  max_extrapolation_s_ = section.get<double>("max_extrapolation_s", 0.2, Range{0.0, 0.5});
+  max_twist_rad_s_ = section.get<double>("max_twist_rad_s", 10.0, Range::positive());
+  max_twist_m_s_ = section.get<double>("max_twist_m_s", 3.0, Range::positive());
   warm_start_measured_ = section.one_of("warm_start", {"previous", "measured"}, "previous") == "measured";
-  body_ = read_solver(section.optional_child("body"), 0.4 / rate_hz_);
+  SolverConfig body_defaults;
+  body_defaults.options.time_budget_s = 0.4 / rate_hz_;
+  body_defaults.lead_s = kDefaultLead_s;
+  body_ = read_solver(section.optional_child("body"), body_defaults);
   const config::Section head = section.optional_child("head");
-  head_ = read_solver(head, 0.2 / rate_hz_);
+  SolverConfig head_defaults;
+  head_defaults.w_position = 20.0;  // rotation first: where the camera looks matters most
+  head_defaults.w_rotation = 40.0;
+  head_defaults.options.time_budget_s = 0.2 / rate_hz_;
+  head_defaults.lead_s = kDefaultLead_s;
+  head_ = read_solver(head, head_defaults);
   head_torso_measured_ = head.one_of("torso_source", {"solution", "measured"}, "solution") == "measured";
   guard_.emplace(layout_, max_reach_m, min_z_m);
   try {
@@ -68,6 +130,12 @@ void IkService::configure(const config::Section& section) {
   } catch (const std::invalid_argument& e) {
     section.fail("scene", e.what());
   }
+  read_neck_rate_limits(head);
+}
+
+math::EeSample IkService::predicted(const Target& target, double lead_s) const {
+  const double tau_s = std::clamp(ns_to_s(realtime_ns() - target.stamp_ns) + lead_s, 0.0, max_extrapolation_s_);
+  return math::extrapolate(target.sample, target.twist, tau_s);
 }
 
 std::optional<IkService::Target> IkService::latest_target() const {
@@ -85,6 +153,7 @@ void IkService::body_loop(dds::Node& node, ShutdownSignal& shutdown) {
     writers[g] = node.writer<msg::JointCommand>(topics::joint_command(kGroupNames[g]), dds::QosProfile::kCommand);
   }
   auto& loop = node.health().add_loop("body_solver", rate_hz_, 2.0);
+  auto& solves = node.health().add_loop("body_solve", 0.0, 0.0);  // one iteration per solve
   auto& saturated = node.health().errors().counter("body_saturated");
   auto& jump = node.health().errors().counter("body_joint_jump");
   const double dt_s = 1.0 / rate_hz_;
@@ -100,8 +169,9 @@ void IkService::body_loop(dds::Node& node, ShutdownSignal& shutdown) {
     if (target && measured) {
       const Eigen::VectorXd q_meas = m.body_q();
       const Eigen::VectorXd q_prev = q_cmd.size() == 0 ? q_meas : q_cmd;
-      const IkResult r = solver.solve(target->sample.X_WL, target->sample.X_WR,
-                                      warm_start_measured_ ? q_meas : q_prev, q_prev, dt_s);
+      const math::EeSample goal = predicted(*target, body_.lead_s);
+      const IkResult r = solver.solve(goal.X_WL, goal.X_WR, warm_start_measured_ ? q_meas : q_prev, q_prev, dt_s);
+      solves.record(r.solve_time_s);
       if (r.saturated) saturated.increment();
       if (!jump_guard.accept(r.q, q_prev)) {
         jump.increment();  // another branch: hold the last command
@@ -132,13 +202,16 @@ void IkService::body_loop(dds::Node& node, ShutdownSignal& shutdown) {
 
 void IkService::head_loop(dds::Node& node, ShutdownSignal& shutdown) {
   HeadSolver solver(*scene_, head_.options, head_.w_position, head_.w_rotation);
+  solver.solver().set_rate_limits(neck_velocity_rad_s_, neck_acceleration_rad_s2_);
   const JointJumpGuard jump_guard(joint_jump_rad_);
   auto writer = node.writer<msg::JointCommand>(topics::joint_command("neck"), dds::QosProfile::kCommand);
   auto& loop = node.health().add_loop("head_solver", rate_hz_, 2.0);
+  auto& solves = node.health().add_loop("head_solve", 0.0, 0.0);  // one iteration per solve
   auto& saturated = node.health().errors().counter("head_saturated");
   auto& jump = node.health().errors().counter("head_joint_jump");
   const double dt_s = 1.0 / rate_hz_;
   Eigen::VectorXd q_cmd;
+  Eigen::VectorXd v_cmd = Eigen::VectorXd::Zero(kNeckDof);  // velocity of the commands
   int64_t cmd_stamp_ns = 0;
   uint32_t seq = 0;
   int64_t next_ns = monotonic_ns();
@@ -155,12 +228,16 @@ void IkService::head_loop(dds::Node& node, ShutdownSignal& shutdown) {
     if (target && m.has(Group::kNeck) && q_torso.size() == kTorsoDof) {
       const Eigen::VectorXd& q_meas = m.q[3];
       const Eigen::VectorXd q_prev = q_cmd.size() == 0 ? q_meas : q_cmd;
-      const IkResult r = solver.solve(target->sample.X_WH, q_torso,
-                                      warm_start_measured_ ? q_meas : q_prev, q_prev, dt_s);
+      const math::EeSample goal = predicted(*target, head_.lead_s);
+      const IkResult r = solver.solve(goal.X_WH, q_torso, warm_start_measured_ ? q_meas : q_prev, q_prev, dt_s,
+                                      q_cmd.size() == 0 ? Eigen::VectorXd::Zero(kNeckDof) : v_cmd);
+      solves.record(r.solve_time_s);
       if (r.saturated) saturated.increment();
       if (!jump_guard.accept(r.q, q_prev)) {
         jump.increment();
+        v_cmd.setZero();
       } else {
+        v_cmd = (r.q - q_prev) / dt_s;
         q_cmd = r.q;
         cmd_stamp_ns = target->stamp_ns;
       }
@@ -237,8 +314,20 @@ int IkService::run(dds::Node& node, ShutdownSignal& shutdown) {
           errors.count(std::string(check.reason));  // the last command is held
           return;
         }
+        const math::EeTwist twist = math::unpack_twist(t.twist_W().data());
+        if (!math::is_finite(twist)) {
+          errors.count("non_finite_target");
+          return;
+        }
+        for (const math::Vector6d& V : twist.V_W) {
+          if (V.head<3>().norm() > max_twist_rad_s_ || V.tail<3>().norm() > max_twist_m_s_) {
+            errors.count("absurd_twist");
+            return;
+          }
+        }
         const std::lock_guard<std::mutex> lock(target_mutex_);
         target_.sample = *check.sample;
+        target_.twist = twist;
         target_.stamp_ns = t.stamp_ns();
         ++target_.seq;
         target_received_mono_ns_ = monotonic_ns();

@@ -5,6 +5,10 @@
 // joints/*/state and gripper/*/state it publishes state/ee, stamped with the oldest
 // measurement it used.
 //
+// Latency compensation: each solver solves for the target extrapolated with the twist it
+// carries (target/ee twist_W) to now + the solver's lead_s, so that the measured pose matches
+// the target at the same time instead of trailing it by the pipeline's delay.
+//
 // Before the first accepted target and the first measured joints of its groups a solver
 // thread publishes nothing. A rejected target (TargetGuard) or a rejected solution (joint
 // jump) is counted on health and the last command is held (re-published each tick).
@@ -24,18 +28,25 @@
 #include "ik_svc/robot_scene.hpp"
 #include "ik_svc/target_guard.hpp"
 #include "services/dds/service_main.hpp"
+#include "services/math/ee_twist.hpp"
 #include "services/math/ee_vector.hpp"
 
 namespace egomi::ik {
 
 class IkService final : public dds::Service {
  public:
+  // Default lead of both solvers: the delay from a joint command to the measured joints
+  // reaching it (the driver's interpolation over one command period, the motors' tracking,
+  // the feedback), measured in ./egomi demo (docs/ik_svc.md "Latency compensation").
+  static constexpr double kDefaultLead_s = 0.05;
+
   void configure(const config::Section& section) override;
   int run(dds::Node& node, ShutdownSignal& shutdown) override;
 
  private:
   struct Target {
     math::EeSample sample;
+    math::EeTwist twist;
     int64_t stamp_ns = 0;
     uint64_t seq = 0;  // counts accepted targets
   };
@@ -43,13 +54,19 @@ class IkService final : public dds::Service {
     IkOptions options;
     double w_position = 50.0;
     double w_rotation = 10.0;
+    double lead_s = 0.0;  // solve for the target this far past now (the pipeline's delay)
   };
 
   void body_loop(dds::Node& node, ShutdownSignal& shutdown);
   void head_loop(dds::Node& node, ShutdownSignal& shutdown);
   void fk_loop(dds::Node& node, ShutdownSignal& shutdown);
   std::optional<Target> latest_target() const;
-  static SolverConfig read_solver(const config::Section& s, double default_budget_s);
+  static SolverConfig read_solver(const config::Section& s, const SolverConfig& defaults);
+  // The target extrapolated to now + lead_s (realtime clock), at most max_extrapolation_s_
+  // past its stamp.
+  math::EeSample predicted(const Target& target, double lead_s) const;
+  // Velocity and acceleration limits of the neck from the neck driver's chain config.
+  void read_neck_rate_limits(const config::Section& head);
 
   std::optional<RobotScene> scene_;
   std::optional<TargetGuard> guard_;
@@ -57,6 +74,10 @@ class IkService final : public dds::Service {
   double rate_hz_ = 50.0;
   double joint_jump_rad_ = 0.5;
   double target_timeout_s_ = 0.15;
+  double max_extrapolation_s_ = 0.2;
+  double max_twist_rad_s_ = 10.0;
+  double max_twist_m_s_ = 3.0;
+  Eigen::VectorXd neck_velocity_rad_s_, neck_acceleration_rad_s2_;  // empty: the URDF's, none
   bool warm_start_measured_ = false;
   bool head_torso_measured_ = false;
   SolverConfig body_, head_;

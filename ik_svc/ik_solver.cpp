@@ -35,6 +35,7 @@ IkSolver::IkSolver(int n, std::vector<IkTask> tasks, Eigen::VectorXd lower, Eige
     std::fprintf(stderr, "IkSolver: limits must have %d entries\n", n);
     std::abort();
   }
+  acceleration_ = Eigen::VectorXd::Zero(n);
   for (int i = 0; i < n; ++i) {
     if (!std::isfinite(lower_[i])) lower_[i] = -kContinuousRange;
     if (!std::isfinite(upper_[i])) upper_[i] = kContinuousRange;
@@ -70,15 +71,32 @@ IkSolver::IkSolver(int n, std::vector<IkTask> tasks, Eigen::VectorXd lower, Eige
 
 IkSolver::~IkSolver() { nlopt_destroy(static_cast<nlopt_opt>(opt_)); }
 
-void IkSolver::bounds_for(const Eigen::VectorXd& q_prev, double dt_s) {
+void IkSolver::set_rate_limits(const Eigen::VectorXd& velocity_rad_s, const Eigen::VectorXd& acceleration_rad_s2) {
+  if (velocity_rad_s.size() != n_ || acceleration_rad_s2.size() != n_) {
+    std::fprintf(stderr, "IkSolver: rate limits must have %d entries\n", n_);
+    std::abort();
+  }
+  velocity_ = velocity_rad_s.cwiseMax(0.0);
+  acceleration_ = acceleration_rad_s2.cwiseMax(0.0);
+}
+
+void IkSolver::bounds_for(const Eigen::VectorXd& q_prev, double dt_s, const Eigen::VectorXd& v_prev_rad_s) {
+  const bool have_v_prev = v_prev_rad_s.size() == n_ && v_prev_rad_s.allFinite();
   for (int i = 0; i < n_; ++i) {
     lb_[i] = lower_[i];
     ub_[i] = upper_[i];
     if (dt_s > 0.0 && velocity_[i] > 0.0) {
       const double center = std::clamp(q_prev[i], lower_[i], upper_[i]);
-      const double step = velocity_[i] * dt_s;
-      lb_[i] = std::max(lower_[i], center - step);
-      ub_[i] = std::min(upper_[i], center + step);
+      double v_lo = -velocity_[i];
+      double v_hi = velocity_[i];
+      if (have_v_prev && acceleration_[i] > 0.0) {
+        const double v0 = std::clamp(v_prev_rad_s[i], -velocity_[i], velocity_[i]);
+        v_lo = std::max(v_lo, v0 - acceleration_[i] * dt_s);
+        v_hi = std::min(v_hi, v0 + acceleration_[i] * dt_s);
+      }
+      // Never empty: a joint pushed past a limit by its previous velocity stops on the limit.
+      lb_[i] = std::clamp(center + v_lo * dt_s, lower_[i], upper_[i]);
+      ub_[i] = std::clamp(center + v_hi * dt_s, lower_[i], upper_[i]);
     }
   }
 }
@@ -160,7 +178,7 @@ bool IkSolver::within(const std::vector<double>& dp, const std::vector<double>& 
 }
 
 IkResult IkSolver::solve(const std::vector<Eigen::Isometry3d>& targets, const Eigen::VectorXd& q_seed,
-                         const Eigen::VectorXd& q_prev, double dt_s) {
+                         const Eigen::VectorXd& q_prev, double dt_s, const Eigen::VectorXd& v_prev_rad_s) {
   const auto t0 = std::chrono::steady_clock::now();
   IkResult result;
   const bool inputs_ok = targets.size() == tasks_.size() && q_seed.size() == n_ &&
@@ -169,7 +187,7 @@ IkResult IkSolver::solve(const std::vector<Eigen::Isometry3d>& targets, const Ei
                          std::all_of(targets.begin(), targets.end(),
                                      [](const Eigen::Isometry3d& X) { return math::is_finite(X); });
   q_prev_ = inputs_ok ? q_prev : q_rest_;
-  bounds_for(q_prev_, inputs_ok ? dt_s : 0.0);
+  bounds_for(q_prev_, inputs_ok ? dt_s : 0.0, v_prev_rad_s);
   scratch_q_ = (inputs_ok ? q_seed : q_prev_).cwiseMax(lb_).cwiseMin(ub_);
   if (!inputs_ok) {
     result.q = scratch_q_;

@@ -9,8 +9,10 @@
 // The pose error is the SE(3) log map taken on SO(3) x R^3 (rotation vector of the error
 // in the task frame, translation error in metres): its gradient is exactly -J^T e with the
 // geometric Jacobian, since e^T Jr^-1(e) = e^T. Bounds: joint limits shrunk by a margin,
-// intersected with q_prev +- velocity limit * dt (dt = 0: limits only). The seed is clamped
-// into the bounds (NLopt throws/fails on a seed outside them).
+// intersected with q_prev + v * dt for the velocities v allowed this tick: |v| <= the velocity
+// limit and, when an acceleration limit and the previous velocity are given, |v - v_prev| <=
+// acceleration limit * dt (dt = 0: limits only). The seed is clamped into the bounds (NLopt
+// throws/fails on a seed outside them).
 //
 // Threading: one solve() at a time per instance (it owns scratch memory); instances are
 // independent. solve() never throws and never returns NaN: when NLopt fails it returns the
@@ -76,9 +78,18 @@ class IkSolver {
 
   /// targets: one X_RE* per task in its chain's root frame. q_seed: the warm start; q_prev:
   /// the previous solution (smoothness and velocity bounds); dt_s: the tick (0: no
-  /// velocity bound). Non-finite inputs give the clamped seed with saturated = true.
+  /// velocity bound); v_prev_rad_s: the velocity of the previous solutions (n entries; empty:
+  /// no acceleration bound this tick). Non-finite inputs give the clamped seed with
+  /// saturated = true.
   IkResult solve(const std::vector<Eigen::Isometry3d>& targets, const Eigen::VectorXd& q_seed,
-                 const Eigen::VectorXd& q_prev, double dt_s);
+                 const Eigen::VectorXd& q_prev, double dt_s, const Eigen::VectorXd& v_prev_rad_s = {});
+
+  /// Replaces the velocity limits and sets acceleration limits (n entries each, >= 0; 0: no
+  /// bound on that joint), e.g. the motor driver's own, so that the solver never plans a
+  /// motion the driver's interpolator would cut. Aborts on inconsistent sizes.
+  void set_rate_limits(const Eigen::VectorXd& velocity_rad_s, const Eigen::VectorXd& acceleration_rad_s2);
+  const Eigen::VectorXd& velocity_limits() const { return velocity_; }
+  const Eigen::VectorXd& acceleration_limits() const { return acceleration_; }
 
   void set_rest(const Eigen::VectorXd& q_rest) { q_rest_ = q_rest; }
   const Eigen::VectorXd& rest() const { return q_rest_; }
@@ -95,14 +106,14 @@ class IkSolver {
   double evaluate(const double* q, double* gradient);
 
  private:
-  void bounds_for(const Eigen::VectorXd& q_prev, double dt_s);
+  void bounds_for(const Eigen::VectorXd& q_prev, double dt_s, const Eigen::VectorXd& v_prev_rad_s);
   void task_errors(const Eigen::VectorXd& q, std::vector<double>& dp, std::vector<double>& dr) const;
   bool within(const std::vector<double>& dp, const std::vector<double>& dr, double tol_p,
               double tol_r) const;
 
   int n_;
   std::vector<IkTask> tasks_;
-  Eigen::VectorXd lower_, upper_, velocity_, q_rest_;
+  Eigen::VectorXd lower_, upper_, velocity_, acceleration_, q_rest_;
   IkOptions options_;
   void* opt_ = nullptr;  // nlopt_opt, opaque to keep nlopt.h out of the header
   std::mt19937 rng_;
