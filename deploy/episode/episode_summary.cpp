@@ -129,9 +129,20 @@ void summarize_health(const RunLog& log, double health_lost_s, Summary& s) {
       const uint64_t iterations = increase(before == first->loops.end() ? 0 : before->second.iterations, loop.iterations);
       if (name == "body_solver" || name == "head_solver") {
         s.ik_seen = true;
-        const double saturated = static_cast<double>(error_delta(name == "body_solver" ? "body_saturated" : "head_saturated"));
-        const double fraction = iterations > 0 ? saturated / static_cast<double>(iterations) : 1.0;
-        (name == "body_solver" ? s.ik_body_saturation : s.ik_head_saturation) = fraction;
+        const bool body = name == "body_solver";
+        const std::string saturated_reason = body ? "body_saturated" : "head_saturated";
+        // ik_svc solves nothing before its first target, so its counts since start are the
+        // counts since the first target, whenever the monitor started (docs/demo.md).
+        const auto solves = last->loops.find(body ? "body_solve" : "head_solve");
+        double fraction = 1.0;
+        if (solves != last->loops.end()) {
+          const auto it = last->errors.find(saturated_reason);
+          const double saturated = it == last->errors.end() ? 0.0 : static_cast<double>(it->second);
+          if (solves->second.iterations > 0) fraction = saturated / static_cast<double>(solves->second.iterations);
+        } else if (iterations > 0) {
+          fraction = static_cast<double>(error_delta(saturated_reason)) / static_cast<double>(iterations);
+        }
+        (body ? s.ik_body_saturation : s.ik_head_saturation) = fraction;
       }
       LoopSummary ls{service, name, 0.0, loop.target_rate_hz, 0.0,
                      increase(before == first->loops.end() ? 0 : before->second.overruns, loop.overruns)};
@@ -233,6 +244,7 @@ Summary summarize(const RunLog& log, const Demonstration& demo, const Thresholds
   for (int e = 0; e < kEffectors; ++e) {
     s.tracking[e] = effector_errors(s.tracking_series, e);
     s.demo[e] = effector_errors(s.demo_series, e);
+    s.lag_s[e] = tracking_lag_s(s.commanded, s.measured, static_cast<Effector>(e));
   }
 
   const double period_ms = 1e3 / control_rate_hz;
@@ -261,6 +273,7 @@ Summary summarize(const RunLog& log, const Demonstration& demo, const Thresholds
   add_check(s, "hand position error p95 (vs target)", std::max(s.tracking[L].position_m.p95, s.tracking[R].position_m.p95),
             th.hand_position_p95_m, "m");
   add_check(s, "head rotation error p95 (vs target)", s.tracking[H].rotation_rad.p95, th.head_rotation_p95_rad, "rad");
+  add_check(s, "head position error p95 (vs target)", s.tracking[H].position_m.p95, th.head_position_p95_m, "m");
   add_check(s, "hand position error p95 (vs demonstration)", std::max(s.demo[L].position_m.p95, s.demo[R].position_m.p95),
             th.demo_hand_position_p95_m, "m");
   add_check(s, "head rotation error p95 (vs demonstration)", s.demo[H].rotation_rad.p95, th.demo_head_rotation_p95_rad, "rad");

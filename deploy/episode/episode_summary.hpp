@@ -14,11 +14,12 @@ namespace egomi::episode {
 
 struct Thresholds {
   double hand_position_p95_m = 0.03;        // measured vs commanded target
-  double head_rotation_p95_rad = 0.45;
+  double head_rotation_p95_rad = 0.035;     // 2 degrees: the head meets the hands' standard
+  double head_position_p95_m = 0.01;
   double demo_hand_position_p95_m = 0.08;   // measured vs the demonstration on the robot
   double demo_head_rotation_p95_rad = 0.7;
   double ik_body_saturation_max_fraction = 0.2;  // solves outside tolerance
-  double ik_head_saturation_max_fraction = 0.95;
+  double ik_head_saturation_max_fraction = 0.02;
   double inference_latency_p99_max_ms = 250.0;
   double control_jitter_p99_max_ms = 15.0;  // |target interval - period| at the IK's side, less the host's own
   double dropped_max_fraction = 0.01;       // seq gaps over all tracked topics
@@ -64,6 +65,7 @@ struct Summary {
   std::size_t states = 0;
   EffectorErrors tracking[kEffectors];  // against the commanded target
   EffectorErrors demo[kEffectors];      // against the demonstration
+  double lag_s[kEffectors] = {0.0, 0.0, 0.0};  // how far the measured trails the target (tracking_lag_s)
   ErrorSeries tracking_series;
   ErrorSeries demo_series;
   Trajectory commanded;                 // for the plots

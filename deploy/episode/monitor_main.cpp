@@ -82,6 +82,7 @@ class EpisodeMonitor final : public egomi::dds::Service {
     auto& th = thresholds_;
     th.hand_position_p95_m = t.get<double>("hand_position_p95_m", th.hand_position_p95_m, Range::positive());
     th.head_rotation_p95_rad = t.get<double>("head_rotation_p95_rad", th.head_rotation_p95_rad, Range::positive());
+    th.head_position_p95_m = t.get<double>("head_position_p95_m", th.head_position_p95_m, Range::positive());
     th.demo_hand_position_p95_m = t.get<double>("demo_hand_position_p95_m", th.demo_hand_position_p95_m, Range::positive());
     th.demo_head_rotation_p95_rad = t.get<double>("demo_head_rotation_p95_rad", th.demo_head_rotation_p95_rad, Range::positive());
     th.ik_body_saturation_max_fraction =

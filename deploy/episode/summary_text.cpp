@@ -44,8 +44,10 @@ std::string summary_text(const Summary& s) {
                        t.rotation_rad.p50 * kRadToDeg, t.rotation_rad.p95 * kRadToDeg, d.position_m.p95 * 1e3,
                        d.rotation_rad.p95 * kRadToDeg);
   }
-  out += fmt::format("\nIK saturation: body {:.1f} %, head {:.1f} % of solves\n", 100.0 * s.ik_body_saturation,
-                     100.0 * s.ik_head_saturation);
+  out += fmt::format("lag behind the target: left {:.0f} ms, right {:.0f} ms, head {:.0f} ms\n", 1e3 * s.lag_s[0],
+                     1e3 * s.lag_s[1], 1e3 * s.lag_s[2]);
+  out += fmt::format("\nIK saturation: body {:.1f} %, head {:.1f} % of solves (since the first target)\n",
+                     100.0 * s.ik_body_saturation, 100.0 * s.ik_head_saturation);
   out += fmt::format("inference latency: p50 {:.1f} ms (median of 1 s windows), worst window p99 {:.1f} ms\n",
                      s.inference_p50_ms.p50, s.inference_p99_ms);
   out += fmt::format("control (target/ee at the IK): interval p50 {:.1f} ms, jitter p99 {:.2f} ms, max {:.2f} ms; "
@@ -90,6 +92,7 @@ nlohmann::json summary_json(const Summary& s) {
                                 {"rotation_rad", stats_json(s.demo[e].rotation_rad)}};
   }
   j["ik_saturation"] = {{"body", s.ik_body_saturation}, {"head", s.ik_head_saturation}};
+  j["lag_s"] = {{"left", s.lag_s[0]}, {"right", s.lag_s[1]}, {"head", s.lag_s[2]}};
   j["inference_latency_ms"] = {{"window_p50", stats_json(s.inference_p50_ms)}, {"worst_window_p99", s.inference_p99_ms}};
   j["control_interval_ms"] = stats_json(s.control_interval_ms);
   j["control_jitter_ms"] = stats_json(s.control_jitter_ms);

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
+#include <limits>
 
 #include "services/math/relative.hpp"
 #include "services/math/se3.hpp"
@@ -72,6 +74,32 @@ ErrorSeries errors_against(const Trajectory& reference, const Trajectory& measur
     }
   }
   return out;
+}
+
+double tracking_lag_s(const Trajectory& reference, const Trajectory& measured, Effector e, double max_lag_s,
+                      double step_s) {
+  if (reference.empty() || measured.empty() || step_s <= 0.0) return 0.0;
+  double best_lag_s = 0.0;
+  double best_error = std::numeric_limits<double>::infinity();
+  const int steps = static_cast<int>(std::lround(max_lag_s / step_s));
+  for (int k = -steps; k <= steps; ++k) {
+    const double lag_s = k * step_s;
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < measured.t_s.size(); ++i) {
+      const double t_s = measured.t_s[i] - lag_s;
+      // The same samples for every shift: those whose reference exists at every shift tried.
+      if (measured.t_s[i] - max_lag_s < reference.t_s.front() || measured.t_s[i] + max_lag_s > reference.t_s.back()) continue;
+      const PoseError err = pose_error(pose_at(reference, e, t_s), pose_of(measured.ee[i], e));
+      sum += e == Effector::kHead ? err.rotation_rad : err.position_m;
+      ++n;
+    }
+    if (n > 0 && sum / static_cast<double>(n) < best_error) {
+      best_error = sum / static_cast<double>(n);
+      best_lag_s = lag_s;
+    }
+  }
+  return best_lag_s;
 }
 
 Trajectory demonstration_on_robot(const std::vector<math::EeSample>& demo_frames, double demo_fps,

@@ -43,6 +43,12 @@ struct ErrorSeries {
 // Measured against commanded: the reference at the measured sample's time.
 ErrorSeries errors_against(const Trajectory& reference, const Trajectory& measured);
 
+// How far the measured effector trails the reference: the shift tau (s, in steps of step_s
+// within [-max_lag_s, max_lag_s]) that minimises the mean error of measured(t) against
+// reference(t - tau), rotation for the head and position for the hands. 0 without samples.
+double tracking_lag_s(const Trajectory& reference, const Trajectory& measured, Effector e,
+                      double max_lag_s = 0.2, double step_s = 0.005);
+
 // The demonstration (frames at demo_fps from t = 0) mapped onto the robot: each effector's
 // motion is applied from the measured pose X_anchor at anchor_t_s, as the gateway composes a
 // relative chunk with the state of its observation: X(t) = X_anchor X_demo(0)^-1 X_demo(t - anchor_t_s).

@@ -136,6 +136,31 @@ TEST(Tracking, ErrorsAreDistanceAndAngleOnlyInsideTheReferenceSpan) {
   }
 }
 
+TEST(Tracking, TheLagIsTheShiftThatBestAlignsTheMeasuredWithTheTarget) {
+  // The head yaws sinusoidally; the measured head is the same motion 60 ms later, the left
+  // hand's 25 ms later, the right hand's on time.
+  ep::Trajectory ref, meas;
+  const auto sample_at = [](double t_s, double head_delay_s, double left_delay_s) {
+    EeSample s;
+    s.X_WH.linear() = egomi::math::yaw_rotation(0.8 * std::sin(2.0 * (t_s - head_delay_s)));
+    s.X_WL.translation().y() = 0.1 * std::sin(3.0 * (t_s - left_delay_s));
+    s.X_WR.translation().y() = 0.1 * std::sin(3.0 * t_s);
+    return s;
+  };
+  for (int i = 0; i <= 250; ++i) {
+    ref.t_s.push_back(i * 0.04);
+    ref.ee.push_back(sample_at(i * 0.04, 0.0, 0.0));
+  }
+  for (int i = 0; i <= 500; ++i) {
+    meas.t_s.push_back(i * 0.02);
+    meas.ee.push_back(sample_at(i * 0.02, 0.06, 0.025));
+  }
+  EXPECT_NEAR(ep::tracking_lag_s(ref, meas, ep::Effector::kHead), 0.06, 0.0051);
+  EXPECT_NEAR(ep::tracking_lag_s(ref, meas, ep::Effector::kLeft), 0.025, 0.0051);
+  EXPECT_NEAR(ep::tracking_lag_s(ref, meas, ep::Effector::kRight), 0.0, 0.0051);
+  EXPECT_EQ(ep::tracking_lag_s(ep::Trajectory{}, meas, ep::Effector::kHead), 0.0);
+}
+
 TEST(EpisodeSummary, PerfectFollowerPassesAndTheDemonstrationPhaseIsFound) {
   const auto demo = synthetic_demo();
   const ep::Summary s = ep::summarize(run_following(demo, 50, 0.0, 5), demo, ep::Thresholds{}, 25.0, 3.0);
@@ -202,6 +227,20 @@ TEST(EpisodeSummary, AHandOffByMoreThanTheLimitFailsItsChecks) {
   EXPECT_FALSE(check(s, "hand position error p95 (vs target)").passed);
   EXPECT_TRUE(check(s, "head rotation error p95 (vs target)").passed);
   EXPECT_FALSE(s.passed);
+}
+
+TEST(EpisodeSummary, HeadSaturationCountsFromTheFirstTargetNotFromWhenTheMonitorArmed) {
+  // ik_svc saturated 30 head solves in its first ticks, before the monitor's first report;
+  // none after. Its head_solve loop counts every solve since the first target.
+  const auto demo = synthetic_demo();
+  ep::RunLog log = run_following(demo, 50, 0.0, 0);
+  auto& reports = log.health["ik_svc"];
+  for (std::size_t i = 0; i < reports.size(); ++i) {
+    reports[i].errors["head_saturated"] = 30;
+    reports[i].loops["head_solve"] = ep::LoopReport{"", 25, 0, 1, 2, 3, 50 + 25 * static_cast<uint64_t>(i), 0, 0};
+  }
+  const ep::Summary s = ep::summarize(log, demo, ep::Thresholds{}, 25.0, 3.0);
+  EXPECT_NEAR(s.ik_head_saturation, 30.0 / (50.0 + 25.0 * 11.0), 1e-12);
 }
 
 TEST(EpisodeSummary, SaturationDropsErrorsAndSilenceAreFaults) {
