@@ -10,4 +10,6 @@ egomi_add_test(NAME math_vr_alignment_test SOURCES vr_alignment_test.cpp LIBS eg
   LABEL unit)
 egomi_add_test(NAME math_weighted_mean_test SOURCES weighted_mean_test.cpp LIBS egomi_math
   LABEL unit)
+egomi_add_test(NAME math_head_pivot_test SOURCES head_pivot_test.cpp LIBS egomi_math
+  LABEL unit)
 egomi_add_test(NAME math_ee_twist_test SOURCES ee_twist_test.cpp LIBS egomi_math LABEL unit)
