@@ -24,8 +24,12 @@ class Episode {
  public:
   // Throws std::runtime_error naming the file and line on bad content.
   static Episode load(const std::string& path);
-  // The built-in synthetic demonstration: hands on circles, grippers opening and closing,
-  // head panning (the demo source's motion), 20 s at 25 Hz.
+  // The built-in synthetic demonstration, 20 s at 25 Hz: hands on 8 cm circles (4 s period),
+  // grippers opening and closing, and a human-like head turning about a neck pivot at
+  // (0, 0, 1.38) in W (so the eyes translate): mostly looking 30 degrees down at the table,
+  // with a look left to 90 degrees, right to -45, down to 45 and up to 10 above the horizon,
+  // rolls under 7 degrees, leaning under 5 cm, minimum-jerk moves peaking at 0.6-2 rad/s. The
+  // last frame is the rest pose of the first, so the replay server's loop closes smoothly.
   static Episode synthetic(math::Rot6dLayout layout = math::kDefaultRot6dLayout);
 
   double fps() const { return fps_; }
