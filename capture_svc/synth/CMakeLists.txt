@@ -2,7 +2,7 @@
 # records its episodes through the real recorder with the simulated cameras.
 add_library(egomi_capture_synth STATIC operator_script.cpp)
 target_include_directories(egomi_capture_synth PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(egomi_capture_synth PUBLIC Eigen3::Eigen)
+target_link_libraries(egomi_capture_synth PUBLIC Eigen3::Eigen egomi_math)
 egomi_warnings(egomi_capture_synth)
 
 # Only with the parts it records through: the simulated cameras and the recorder.

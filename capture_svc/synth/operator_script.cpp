@@ -1,10 +1,12 @@
-// The scripted operator: key poses per task, joined by minimum-jerk interpolation
-// (operator_script.hpp).
+// The scripted operator: key poses per task, joined by minimum-jerk interpolation, the head
+// about its neck pivot (operator_script.hpp).
 #include "capture_svc/synth/operator_script.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <random>
+
+#include "services/math/head_pivot.hpp"
 
 namespace egomi::capture {
 
@@ -39,6 +41,12 @@ const char* const kColours[] = {"red", "green", "blue", "yellow"};
 constexpr double kHandHeight_m = 1.0;
 constexpr double kHover_m = 0.15;       // above an object before the grasp
 constexpr double kGraspHeight_m = 0.06;  // grip centre above the can's base
+constexpr double kSideCanCentre_m = 0.06;  // what the memory task looks at on the side can
+// Turning back to the table after the look aside: slower than the look itself.
+constexpr double kReturnHeadPeak_rad_per_s = 1.2;
+
+// A minimum-jerk move through angle A over T seconds peaks at kMinJerkPeakFactor * A / T.
+constexpr double kMinJerkPeakFactor = 1.875;
 
 }  // namespace
 
@@ -66,9 +74,8 @@ OperatorScript::OperatorScript(SynthTask task, uint32_t seed, SceneLayout scene)
 
 void OperatorScript::build(std::mt19937& rng) {
   time_scale_ = std::uniform_real_distribution<double>(0.9, 1.1)(rng);
-  const Eigen::Vector3d head = scene_.head_W;
   OperatorSample rest;
-  rest.X_WH = looking(head, 0.0, 0.5);
+  rest.X_WH = head(0.0, 0.5);
   rest.X_WL = looking({0.25, 0.25, kHandHeight_m}, 0.0, 0.6);
   rest.X_WR = looking({0.25, -0.25, kHandHeight_m}, 0.0, 0.6);
   keys_.push_back({0.0, rest});
@@ -79,13 +86,25 @@ void OperatorScript::build(std::mt19937& rng) {
   }
 }
 
-void OperatorScript::add(double dt_s, const OperatorSample& pose) {
-  keys_.push_back({keys_.back().t_s + dt_s * time_scale_, pose});
+void OperatorScript::add(double dt_s, const OperatorSample& pose, double head_peak_rad_per_s) {
+  const Eigen::Matrix3d& R_from = keys_.back().pose.X_WH.linear();
+  const double head_angle_rad = Eigen::AngleAxisd(R_from.transpose() * pose.X_WH.linear()).angle();
+  const double move_s = std::max(dt_s * time_scale_, kMinJerkPeakFactor * head_angle_rad / head_peak_rad_per_s);
+  keys_.push_back({keys_.back().t_s + move_s, pose});
 }
 
-// Looks at the can and brings the right hand above it (approach_s), down to it, and closes.
+Eigen::Isometry3d OperatorScript::head(double yaw_rad, double pitch_rad) const {
+  return math::head_pose_about_pivot(scene_.neck_pivot_W, yaw_rad, pitch_rad);
+}
+
+Eigen::Isometry3d OperatorScript::head_looking_at(const Eigen::Vector3d& p_WT) const {
+  return math::head_pose_about_pivot(scene_.neck_pivot_W, math::head_angles_looking_at(scene_.neck_pivot_W, p_WT));
+}
+
+// Looks down at the can and brings the right hand above it (approach_s), down to it, and
+// closes.
 void OperatorScript::grasp_with_right(OperatorSample& s, const Eigen::Vector3d& can, double approach_s) {
-  s.X_WH = looking(scene_.head_W, std::atan2(can.y() - scene_.head_W.y(), can.x() - scene_.head_W.x()), 0.7);
+  s.X_WH = head_looking_at(can + Eigen::Vector3d(0, 0, kGraspHeight_m));
   s.X_WR = looking(can + Eigen::Vector3d(0, 0, kHover_m + kGraspHeight_m), 0.0, 0.3);
   add(approach_s, s);
   s.X_WR = looking(can + Eigen::Vector3d(0, 0, kGraspHeight_m), 0.0, 0.3);
@@ -99,13 +118,13 @@ void OperatorScript::build_transfer() {
   const Eigen::Vector3d can = scene_.cans_W[0];
   OperatorSample s = last();
   for (double yaw : {0.35, -0.35, 0.0}) {  // scan the table
-    s.X_WH = looking(scene_.head_W, yaw, 0.6);
+    s.X_WH = head(yaw, 0.6);
     add(0.8, s);
   }
   grasp_with_right(s, can, 1.2);
   const Eigen::Vector3d handover{0.45, 0.0, kHandHeight_m + 0.05};
   s.X_WR = looking(handover + Eigen::Vector3d(0, -0.04, 0), 0.3, 0.0);
-  s.X_WH = looking(scene_.head_W, 0.0, 0.6);
+  s.X_WH = head_looking_at(handover);
   add(1.2, s);
   s.X_WL = looking(handover + Eigen::Vector3d(0, 0.04, 0), -0.3, 0.0);
   add(1.0, s);
@@ -115,12 +134,12 @@ void OperatorScript::build_transfer() {
   add(0.4, s);
   s.X_WR = looking({0.25, -0.25, kHandHeight_m}, 0.0, 0.6);
   s.X_WL = looking(scene_.bin_left_W + Eigen::Vector3d(0, 0, 0.25), 0.0, 0.5);
-  s.X_WH = looking(scene_.head_W, std::atan2(scene_.bin_left_W.y(), scene_.bin_left_W.x() - scene_.head_W.x()), 0.7);
+  s.X_WH = head_looking_at(scene_.bin_left_W);
   add(1.4, s);
   s.trigger_left = 0.0;
   add(0.5, s);
   s.X_WL = looking({0.25, 0.25, kHandHeight_m}, 0.0, 0.6);
-  s.X_WH = looking(scene_.head_W, 0.0, 0.5);
+  s.X_WH = head(0.0, 0.5);
   add(1.0, s);
 }
 
@@ -129,20 +148,19 @@ void OperatorScript::build_memory() {
   const auto it = std::find(scene_.can_colours.begin(), scene_.can_colours.end(), scene_.side_can_colour);
   const Eigen::Vector3d can = scene_.cans_W[static_cast<std::size_t>(it - scene_.can_colours.begin())];
   OperatorSample s = last();
-  const Eigen::Vector3d d = scene_.side_can_W - scene_.head_W;
-  s.X_WH = looking(scene_.head_W, std::atan2(d.y(), d.x()), 0.6);  // look left
-  add(1.2, s);
+  s.X_WH = head_looking_at(scene_.side_can_W + Eigen::Vector3d(0, 0, kSideCanCentre_m));
+  add(0.0, s);  // a quick look left, as fast as the head turns
   add(1.0, s);  // hold: remember the colour
-  s.X_WH = looking(scene_.head_W, 0.0, 0.65);  // back to the table
-  add(1.2, s);
+  s.X_WH = head(0.0, 0.65);
+  add(1.2, s, kReturnHeadPeak_rad_per_s);  // back to the table
   grasp_with_right(s, can, 1.3);
   s.X_WR = looking(scene_.bin_right_W + Eigen::Vector3d(0, 0, 0.25), 0.0, 0.5);
-  s.X_WH = looking(scene_.head_W, std::atan2(scene_.bin_right_W.y(), scene_.bin_right_W.x() - scene_.head_W.x()), 0.7);
+  s.X_WH = head_looking_at(scene_.bin_right_W);
   add(1.4, s);
   s.trigger_right = 0.0;
   add(0.5, s);
   s.X_WR = looking({0.25, -0.25, kHandHeight_m}, 0.0, 0.6);
-  s.X_WH = looking(scene_.head_W, 0.0, 0.5);
+  s.X_WH = head(0.0, 0.5);
   add(1.0, s);
 }
 
@@ -157,7 +175,7 @@ OperatorSample OperatorScript::sample(double t_s) const {
   const Key& a = *(next - 1);
   const double s = min_jerk((t_s - a.t_s) / (b.t_s - a.t_s));
   OperatorSample out;
-  out.X_WH = blend(a.pose.X_WH, b.pose.X_WH, s);
+  out.X_WH = math::blend_head_about_pivot(a.pose.X_WH, b.pose.X_WH, s);
   out.X_WL = blend(a.pose.X_WL, b.pose.X_WL, s);
   out.X_WR = blend(a.pose.X_WR, b.pose.X_WR, s);
   out.trigger_left = a.pose.trigger_left + s * (b.pose.trigger_left - a.pose.trigger_left);

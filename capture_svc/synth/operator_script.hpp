@@ -10,6 +10,10 @@
 //   kMemory            look left at the side table (a can of some colour stands there),
 //                      look back, the right hand picks the can of that colour from the table
 //                      and drops it in the right bin.
+// The head turns as a person's does, about a neck pivot 9 cm behind and 7 cm below the eyes
+// (services/math/head_pivot.hpp), so the head camera translates as it turns; it pitches down
+// to look at what the hands reach for and place, and no head move peaks above
+// kSynthHeadPeak_rad_per_s (the memory task's look left is that fast).
 // The seed jitters object positions (a few cm), durations (±10 %) and the hands' paths; the
 // same seed gives the same episode to the bit.
 #pragma once
@@ -25,10 +29,14 @@ namespace egomi::capture {
 enum class SynthTask { kTabletopTransfer, kMemory };
 const char* task_name(SynthTask task);  // "tabletop_transfer", "memory"
 
+// The fastest head turn of the scripts (peak angular speed, rad/s): a person's quick look
+// aside. Every key is made long enough for its head move to stay at or below it.
+inline constexpr double kSynthHeadPeak_rad_per_s = 2.0;
+
 // Where things are, world frame, metres; the defaults are capture_svc/camera's TabletopScene
 // (synth builds the layout from that scene's boxes).
 struct SceneLayout {
-  Eigen::Vector3d head_W{0.1, 0.0, 1.45};     // the operator's head at rest
+  Eigen::Vector3d neck_pivot_W{0.0, 0.0, 1.38};  // the operator's head turns about it
   double table_height_m = 0.75;
   Eigen::Vector3d table_center_W{0.65, 0.0, 0.75};
   Eigen::Vector3d side_table_center_W{0.0, 1.0, 0.70};
@@ -40,7 +48,7 @@ struct SceneLayout {
   std::string side_can_colour = "red";
 };
 
-// One instant of the operator. Poses are world-frame: X_WH the head (camera) pose, X_WL and
+// One instant of the operator. Poses are world-frame: X_WH the head camera (eye) pose, X_WL and
 // X_WR the grip poses of the left and right controllers; triggers 0 (open) .. 1 (closed).
 struct OperatorSample {
   Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
@@ -71,7 +79,12 @@ class OperatorScript {
     double t_s;
     OperatorSample pose;
   };
-  void add(double dt_s, const OperatorSample& pose);
+  // Appends a key dt_s (scaled by the seed's pace) after the last, or later if the head's move
+  // to it would peak above head_peak_rad_per_s (a minimum-jerk move through angle A over T
+  // peaks at 1.875 A / T).
+  void add(double dt_s, const OperatorSample& pose, double head_peak_rad_per_s = kSynthHeadPeak_rad_per_s);
+  Eigen::Isometry3d head(double yaw_rad, double pitch_rad) const;  // about the neck pivot
+  Eigen::Isometry3d head_looking_at(const Eigen::Vector3d& p_WT) const;
   OperatorSample last() const { return keys_.back().pose; }
   void build(std::mt19937& rng);
   void grasp_with_right(OperatorSample& s, const Eigen::Vector3d& can, double approach_s);

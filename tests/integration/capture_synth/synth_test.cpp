@@ -1,10 +1,12 @@
 // egomi_synth as a user runs it: episodes of both tasks come out complete and pass the raw
-// episode check (egomi_record check), the same seed gives the same episode (every value but
-// the absolute start time), faults show in the files (untracked rows, fewer frames, a shorter
-// episode).
+// episode check (egomi_record check), the memory task's recorded head looks 90 degrees left no
+// faster than 2.1 rad/s, the same seed gives the same episode (every value but the absolute
+// start time), faults show in the files (untracked rows, fewer frames, a shorter episode).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <Eigen/Geometry>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -68,6 +70,36 @@ class Synth : public ::testing::Test {
     return static_cast<std::size_t>(it - rows[0].begin());
   }
 
+  // The recorded head's largest yaw (rad) and largest angular speed between rows (rad/s).
+  struct HeadMotion {
+    double max_yaw_rad = 0.0;
+    double max_speed_rad_per_s = 0.0;
+  };
+  static HeadMotion head_motion(const fs::path& episode) {
+    const auto rows = csv(episode / "streams" / "vr.csv");
+    HeadMotion m;
+    if (rows.empty() || column(rows, "head_qx") + 3 >= rows[0].size()) {
+      ADD_FAILURE() << "no head_qx .. head_qw columns in " << episode;
+      return m;
+    }
+    const std::size_t qx = column(rows, "head_qx");
+    Eigen::Quaterniond prev;
+    long long prev_ns = 0;
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+      const Eigen::Quaterniond q(std::stod(rows[i][qx + 3]), std::stod(rows[i][qx]), std::stod(rows[i][qx + 1]),
+                                 std::stod(rows[i][qx + 2]));
+      const Eigen::Vector3d x = q.normalized().toRotationMatrix().col(0);
+      m.max_yaw_rad = std::max(m.max_yaw_rad, std::atan2(x.y(), x.x()));
+      const long long ns = std::stoll(rows[i][0]);
+      if (i > 1 && ns > prev_ns) {
+        m.max_speed_rad_per_s = std::max(m.max_speed_rad_per_s, prev.angularDistance(q) / ((ns - prev_ns) * 1e-9));
+      }
+      prev = q;
+      prev_ns = ns;
+    }
+    return m;
+  }
+
   fs::path root_;
 };
 
@@ -81,6 +113,12 @@ TEST_F(Synth, BothTasksGiveCompleteEpisodesThatPassTheCheck) {
     }
     Process check(egomi::testing::project_binary("egomi_record"), {"check", episodes[0].string()});
     EXPECT_EQ(check.wait_exit(60.0), std::optional<int>(0)) << check.stdout_text() << check.stderr_text();
+    if (std::string(task) == "memory") {
+      const HeadMotion m = head_motion(episodes[0]);
+      EXPECT_NEAR(m.max_yaw_rad, M_PI / 2, 5.0 * M_PI / 180.0) << "looks left at the side table";
+      EXPECT_LE(m.max_speed_rad_per_s, 2.1);
+      EXPECT_GE(m.max_speed_rad_per_s, 1.8);
+    }
   }
 }
 
