@@ -10,12 +10,16 @@
 //   clear                   every motor: faults cleared, no drops
 //   status                  one line per motor
 // Every command is acknowledged on stdout ("motor-sim: ok ..." or "motor-sim: error ...").
-// Flags set the keys' defaults; the config section (motor_sim) overrides them.
+// Flags set the keys' defaults; the config section (motor_sim) overrides them. Each motor
+// starts at rest at its entry of initial_position_rad (--initial-position-rad), in the motor's
+// own frame, in the order of the motor list; without it every motor starts at 0.
 
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <vector>
 
 #include "services/can/bus_url.hpp"
 #include "services/core/stdin_commands.hpp"
@@ -63,6 +67,10 @@ class MotorSimService final : public egomi::dds::Service {
     app.add_option("--reply-latency-s", reply_latency_s_, "motor processing time before a reply")
         ->capture_default_str();
     app.add_option("--seed", seed_, "seed of drop rates and garbage bytes")->capture_default_str();
+    app.add_option("--initial-position-rad", initial_position_rad_,
+                   "each motor's position at start, rad, motor frame, comma-separated in the order "
+                   "of the motor list (default: all 0)")
+        ->delimiter(',');
   }
 
   void configure(const egomi::config::Section& s) override {
@@ -92,6 +100,23 @@ class MotorSimService final : public egomi::dds::Service {
       o_.bank.motors = motors.empty() ? preset_motor_list(preset, defaults) : parse_motor_list(motors, defaults);
     } catch (const MotorSpecError& e) {
       s.fail(motors.empty() ? "preset" : "motors", e.what());
+    }
+    const auto initial = s.get<std::vector<double>>("initial_position_rad", initial_position_rad_);
+    if (!initial.empty() && initial.size() != o_.bank.motors.size()) {
+      s.fail("initial_position_rad", "expected one position per motor (" +
+                                         std::to_string(o_.bank.motors.size()) + "), found " +
+                                         std::to_string(initial.size()));
+    }
+    for (std::size_t i = 0; i < initial.size(); ++i) {
+      auto& m = o_.bank.motors[i];
+      const double pmax_rad = model_limits(m.model).pmax_rad;
+      if (!(std::abs(initial[i]) <= pmax_rad)) {
+        s.fail("initial_position_rad", "motor " + std::to_string(m.id) + ": " +
+                                           std::to_string(initial[i]) +
+                                           " rad is outside its position range ±" +
+                                           std::to_string(pmax_rad));
+      }
+      m.initial_position_rad = initial[i];
     }
   }
 
@@ -193,6 +218,7 @@ class MotorSimService final : public egomi::dds::Service {
   uint32_t timeout_register_ = 0;
   double reply_latency_s_ = 0.0;
   uint32_t seed_ = 1;
+  std::vector<double> initial_position_rad_;
   SimRunnerOptions o_;
 };
 

@@ -10,6 +10,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <functional>
@@ -250,6 +251,42 @@ TEST(DmMotorSimProcess, ACycleOfSixMotorsTakesTwelveFrameTimes) {
   // 6 commands + 6 replies of 111 µs: the chain cannot cycle faster than ~750 Hz.
   EXPECT_GE(min_cycle_ns, 12 * 111'000);
   RecordProperty("min_cycle_us", std::to_string(min_cycle_ns / 1000));
+}
+
+TEST(DmMotorSimProcess, MotorsStartAtTheInitialPositionsOfTheCommandLine) {
+  const double q[] = {0.0, 2.2, 0.9, -0.271, 0.0, 0.0};
+  SimProcess sim({"--preset", "yam", "--initial-position-rad", "0,2.2,0.9,-0.271,0,0"});
+  ASSERT_TRUE(sim.wait_ready());
+  for (uint32_t id = 1; id <= 6; ++id) {
+    const auto f = sim.exchange(id, encode_special(Special::kEnable));
+    ASSERT_TRUE(f.has_value()) << "motor " << id;
+    EXPECT_NEAR(f->position_rad, q[id - 1], 0.001) << "motor " << id;
+  }
+  EXPECT_EQ(sim.process().terminate(10.0), 0);
+}
+
+TEST(DmMotorSimProcess, AWrongCountOfInitialPositionsFailsAtStartUpNamingTheKey) {
+  Process flag(project_binary("egomi_motor_sim"),
+               {"--preset", "yam", "--initial-position-rad", "0,2.2,0.9"});
+  EXPECT_EQ(flag.wait_exit(20.0), 2);
+  EXPECT_NE(flag.stderr_text().find("initial_position_rad"), std::string::npos) << flag.stderr_text();
+  const std::string config = (std::filesystem::temp_directory_path() /
+                              ("egomi-motor-sim-initial-" + std::to_string(getpid()) + ".yaml"))
+                                 .string();
+  {
+    std::FILE* f = std::fopen(config.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs("motor_sim_neck:\n  preset: yam\n"
+               "  initial_position_rad: [0, 2.2, 0.9, -0.271, 0, 0, 0]\n",
+               f);
+    std::fclose(f);
+  }
+  Process file(project_binary("egomi_motor_sim"), {"--config", config, "--section", "motor_sim_neck"});
+  EXPECT_EQ(file.wait_exit(20.0), 2);
+  ::unlink(config.c_str());
+  EXPECT_NE(file.stderr_text().find("motor_sim_neck.initial_position_rad"), std::string::npos)
+      << file.stderr_text();
+  EXPECT_NE(file.stderr_text().find("found 7"), std::string::npos) << file.stderr_text();
 }
 
 TEST(DmMotorSimProcess, BadMotorListFailsAtStartUp) {

@@ -1,5 +1,5 @@
 // SimulatedMotor without a bus: PD tracking, damping, registers, control mode, the TIMEOUT
-// register, fault codes and clearing them, temperatures.
+// register, fault codes and clearing them, temperatures, the initial position.
 #include "services/dm/simulated_motor.hpp"
 
 #include <gtest/gtest.h>
@@ -238,6 +238,25 @@ TEST(DmSimulatedMotor, InjectedFaultsAreLatchedUntilCleared) {
   EXPECT_TRUE(m.status().damping);
   m.clear_error(9 * kMs);
   EXPECT_EQ(m.state(), 0x0);
+}
+
+TEST(DmSimulatedMotor, StartsAtItsInitialPositionInItsFirstFeedbackFrame) {
+  // The YAM neck's nominal posture (sim.yaml's motor_sim_neck), one motor per value.
+  const double q_nom[] = {0.0, 2.2, 0.9, -0.271, 0.0, 0.0};
+  for (uint16_t id = 1; id <= 6; ++id) {
+    SCOPED_TRACE(id);
+    MotorConfig c = dm4310(id);
+    c.initial_position_rad = q_nom[id - 1];
+    SimulatedMotor m(c);
+    // The first frame it sees is the driver's enable; its reply is the first feedback.
+    const auto reply = m.handle(special_frame(id, Special::kEnable), kMs);
+    ASSERT_TRUE(reply.has_value());
+    const Feedback f = decode_feedback(eight(reply->data), kDM4310);
+    EXPECT_EQ(f.id_nibble, id);
+    EXPECT_NEAR(f.position_rad, q_nom[id - 1], 2 * kDM4310.pmax_rad / 65535.0);  // one step of the field
+    EXPECT_NEAR(f.velocity_rad_s, 0.0, 2 * kDM4310.vmax_rad_s / 4095.0);
+    EXPECT_DOUBLE_EQ(m.status().position_rad, q_nom[id - 1]);
+  }
 }
 
 TEST(DmSimulatedMotor, SetZeroAndMalformedFrames) {
