@@ -1,6 +1,7 @@
-# The motor chain runtime the joint drivers share (per-bus loop, interpolation, safety), and
+# The motor chain runtime the joint drivers share (per-bus loop, interpolation, homing, safety), and
 # the service that wires chains to DDS (JointDriverService, used by neck_driver and arm_driver).
-add_library(egomi_motors STATIC chain_config.cpp joint_interpolator.cpp motor_chain.cpp)
+add_library(egomi_motors STATIC chain_config.cpp chain_homing.cpp homing_profile.cpp
+  joint_interpolator.cpp motor_chain.cpp)
 target_include_directories(egomi_motors PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(egomi_motors PUBLIC egomi_can egomi_dm_protocol egomi_config egomi_core)
 egomi_warnings(egomi_motors)

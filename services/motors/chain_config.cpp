@@ -46,6 +46,15 @@ MotorConfig read_motor(const Section& s) {
   if (direction != 1 && direction != -1) s.fail("direction", "direction must be 1 or -1");
   m.direction = direction;
   m.offset_rad = s.get<double>("offset_rad", 0.0);
+  if (s.has("home_rad")) {
+    const double home_rad = s.require<double>("home_rad");
+    if (home_rad < m.min_rad || home_rad > m.max_rad) {
+      s.fail("home_rad", "home_rad (" + std::to_string(home_rad) +
+                             ") must be inside the joint's limits [" + std::to_string(m.min_rad) +
+                             ", " + std::to_string(m.max_rad) + "]");
+    }
+    m.home_rad = home_rad;
+  }
   return m;
 }
 
@@ -65,6 +74,10 @@ ChainConfig read_chain_config(const Section& s, const std::string& group) {
   c.startup_retry_s = s.get<double>("startup_retry_s", c.startup_retry_s, Range::positive());
   c.stop_damping_s = s.get<double>("stop_damping_s", c.stop_damping_s, Range::non_negative());
   c.realtime_priority = s.get<int>("realtime_priority", c.realtime_priority, Range{0, 99});
+  c.homing_velocity_rad_s =
+      s.get<double>("homing_velocity_rad_s", c.homing_velocity_rad_s, Range::positive());
+  c.home_tolerance_rad =
+      s.get<double>("home_tolerance_rad", c.home_tolerance_rad, Range::positive());
   if (c.reply_timeout_s >= 1.0 / c.rate_hz) {
     s.fail("reply_timeout_s", "reply_timeout_s must be shorter than one loop period (" +
                                   std::to_string(1.0 / c.rate_hz) + " s at " + std::to_string(c.rate_hz) + " Hz)");
@@ -90,6 +103,17 @@ ChainConfig read_chain_config(const Section& s, const std::string& group) {
       }
     }
     c.motors.push_back(std::move(m));
+  }
+  // Homing moves every joint at once along one line, so a home is needed for every joint or
+  // for none.
+  for (std::size_t i = 1; i < c.motors.size(); ++i) {
+    if (c.motors[i].home_rad.has_value() != c.motors[0].home_rad.has_value()) {
+      const auto& with = c.motors[i].home_rad ? c.motors[i] : c.motors[0];
+      const auto& without = c.motors[i].home_rad ? c.motors[0] : c.motors[i];
+      joints[c.motors[i].home_rad ? 0 : i].fail(
+          "home_rad", "home_rad is set on every joint of a chain or on none: '" + with.joint +
+                          "' has one, '" + without.joint + "' has none");
+    }
   }
   return c;
 }

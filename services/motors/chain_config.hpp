@@ -1,9 +1,11 @@
 // Configuration of one motor chain (one CAN bus, one joint group): the bus, the loop, the
-// safety times, and per joint the motor's ids, model, limits, gains and how motor angles map
-// to joint angles. Read from a service's config section (read_chain_config) with every
-// value checked at start-up; see docs/motor_drivers.md for the file format and defaults.
+// safety times, homing, and per joint the motor's ids, model, limits, gains, home and how
+// motor angles map to joint angles. Read from a service's config section (read_chain_config)
+// with every value checked at start-up; see docs/motor_drivers.md for the file format and
+// defaults.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +31,7 @@ struct MotorConfig {
   double max_torque_Nm = 0.0;        // feed-forward torque clamp (0: none allowed)
   double direction = 1.0;            // joint = direction * motor + offset
   double offset_rad = 0.0;
+  std::optional<double> home_rad;    // where the chain homes after enable (joint frame, in limits)
 };
 
 struct ChainConfig {
@@ -44,12 +47,19 @@ struct ChainConfig {
   double startup_retry_s = 0.5;      // period of retries while a motor does not answer
   double stop_damping_s = 0.2;       // on stop: damping this long, then disable
   int realtime_priority = 40;        // SCHED_FIFO priority of the control thread (0: normal)
+  double homing_velocity_rad_s = 0.3;  // homing: speed of the fastest joint
+  double home_tolerance_rad = 0.02;    // homing ends when every joint is this close to home
   std::vector<MotorConfig> motors;
+
+  // Every joint has a home_rad (read_chain_config accepts all or none): the chain homes after
+  // enable.
+  bool has_home() const { return !motors.empty() && motors.front().home_rad.has_value(); }
 };
 
 // Reads the chain in `section` (keys documented in docs/motor_drivers.md). `group` names the
 // joint group. Throws config::ConfigError on a bad value, a duplicate id, more motors than a
-// joint group holds, limits in the wrong order.
+// joint group holds, limits in the wrong order, a home_rad on some joints but not all, a
+// home_rad outside its joint's limits.
 ChainConfig read_chain_config(const config::Section& section, const std::string& group);
 
 }  // namespace egomi::motors

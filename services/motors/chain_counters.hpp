@@ -29,7 +29,9 @@ struct ChainCounters {
         command_timeout(e.counter(group + "/command_timeout")),
         motor_fault(e.counter(group + "/motor_fault")),
         motor_lost(e.counter(group + "/motor_lost")),
-        limit_exceeded(e.counter(group + "/limit_exceeded")) {}
+        limit_exceeded(e.counter(group + "/limit_exceeded")),
+        command_while_homing(e.counter(group + "/command_while_homing")),
+        homing_refused(e.counter(group + "/homing_refused")) {}
 
   ErrorCounters::Counter& lost_reply;        // a motor did not answer within reply_timeout_s
   ErrorCounters::Counter& unexpected_frame;  // a frame on an id no motor of the chain uses
@@ -50,6 +52,8 @@ struct ChainCounters {
   ErrorCounters::Counter& motor_fault;       // a motor reported a fault code
   ErrorCounters::Counter& motor_lost;        // a motor was silent for motor_lost_s
   ErrorCounters::Counter& limit_exceeded;    // a measured position left limits + margin
+  ErrorCounters::Counter& command_while_homing;  // a valid command ignored: the chain was homing
+  ErrorCounters::Counter& homing_refused;    // a joint outside its limits when homing would start
 };
 
 }  // namespace egomi::motors

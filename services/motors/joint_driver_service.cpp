@@ -178,15 +178,19 @@ int JointDriverService::run(dds::Node& node, ShutdownSignal& shutdown) {
   std::string last_message = "-";
   msg::LifecycleState last_state = msg::LIFECYCLE_UNCONFIGURED;
   while (!shutdown.wait_for(kHealthUpdatePeriod_s)) {
+    // A homing chain is INACTIVE, so the service is ACTIVE only when every chain is at home
+    // (or has none) and applies commands.
     ChainLifecycle worst = ChainLifecycle::kActive;
     std::string message;
     for (auto& g : groups) {
       const ChainSnapshot s = g.chain->snapshot();
       if (severity(s.lifecycle) > severity(worst)) worst = s.lifecycle;
-      std::string m = s.message;
-      if (s.estop) m = "e-stop engaged: damping";
-      else if (s.command_timed_out) m = "no command: damping";
-      if (!m.empty()) message += std::string(message.empty() ? "" : "; ") + g.chain->config().group + ": " + m;
+      const std::string& group = g.chain->config().group;
+      std::string m = s.message.empty() ? "" : group + ": " + s.message;
+      if (s.estop) m = group + ": e-stop engaged: damping";
+      else if (s.homing) m = fmt::format("homing {}: {:.2f} rad to go", group, s.home_remaining_rad);
+      else if (s.command_timed_out) m = group + ": no command: damping";
+      if (!m.empty()) message += std::string(message.empty() ? "" : "; ") + m;
     }
     if (to_msg(worst) != last_state) {
       node.health().set_state(to_msg(worst));

@@ -6,7 +6,8 @@
 //                                    publisher that was there disappears (estop_on_publisher_loss)
 //   system/reset (DriverReset)    -> the explicit way out of a chain's error state
 //   health: the worst lifecycle of the chains, their messages, a loop per chain, counters by
-//   reason ("neck/lost_reply").
+//   reason ("neck/lost_reply"). A chain on its way home is INACTIVE ("homing neck: 0.42 rad
+//   to go"), so the service is ACTIVE only once every chain is at home and takes commands.
 //
 // Configuration (docs/motor_drivers.md): `chains:` maps group names to chain sections
 // (services/motors/chain_config.hpp); which names a driver accepts and needs is the driver's.

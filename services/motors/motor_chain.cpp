@@ -1,4 +1,4 @@
-// The motor chain's control thread: start-up, the cycle, safety (motor_chain.hpp).
+// The motor chain's control thread: start-up, homing, the cycle, safety (motor_chain.hpp).
 #include "services/motors/motor_chain.hpp"
 
 #include <pthread.h>
@@ -58,6 +58,7 @@ MotorChain::MotorChain(ChainConfig config, std::unique_ptr<can::CanBus> bus, Err
       on_state_(std::move(on_state)),
       counters_(errors, config_.group),
       period_s_(1.0 / config_.rate_hz) {
+  if (config_.has_home()) homing_plan_ = ChainHoming(config_);
   index_by_master_id_.fill(-1);
   state_.count = config_.motors.size();
   for (std::size_t i = 0; i < config_.motors.size(); ++i) {
@@ -66,6 +67,7 @@ MotorChain::MotorChain(ChainConfig config, std::unique_ptr<can::CanBus> bus, Err
     index_by_master_id_[config_.motors[i].master_id & can::kStandardIdMask] = static_cast<int8_t>(i);
     state_.motors[i].limits = dm::model_limits(config_.motors[i].model);
   }
+  state_.homed = !config_.has_home();
   published_ = state_;
 }
 
@@ -106,6 +108,10 @@ TargetResult MotorChain::set_targets(const JointTargets& t) {
                       !within(t.kd_Nm_s_per_rad, n, dm::kKdMax_Nm_s_per_rad))) {
     counters_.target_gains_out_of_range.increment();
     return TargetResult::kGainsOutOfRange;
+  }
+  if (homing_) {
+    counters_.command_while_homing.increment();
+    return TargetResult::kIgnoredWhileHoming;
   }
   JointTargets clipped = t;
   bool clamped = false;
@@ -276,14 +282,19 @@ void MotorChain::run() {
       }
       if (state_.lifecycle == ChainLifecycle::kInactive) {
         if (special_all(dm::Special::kEnable)) {
-          state_.lifecycle = ChainLifecycle::kActive;
           armed_after_mono_ns_ = monotonic_ns();
           tracking_ = false;
+          enable_done();
           // The motors' own TIMEOUT runs from their enable: the first damping frames go out
           // now, not after the logging and publishing below (a slow host took longer than
           // the 50 ms and the first motor enabled reported lost communication).
           cycle(monotonic_ns());
-          spdlog::info("{}: enabled, damping until the first command", config_.group);
+          if (!config_.has_home()) {
+            spdlog::info("{}: enabled, damping until the first command", config_.group);
+          } else if (state_.lifecycle == ChainLifecycle::kInactive && !homing_plan_.moving()) {
+            spdlog::info("{}: enabled, checking every joint is inside its limits before homing",
+                         config_.group);
+          }
         } else {
           state_.lifecycle = ChainLifecycle::kConfigured;
           state_.message = "enable not acknowledged by every motor";
@@ -328,6 +339,7 @@ void MotorChain::cycle(int64_t now_mono_ns) {
   state_.damping = damping;
   exchange(now_mono_ns);
   check_safety(monotonic_ns());
+  if (homing_plan_.active()) advance_homing();
   ++state_.cycle;
   publish();
 }
@@ -341,10 +353,15 @@ void MotorChain::build_commands(int64_t now_mono_ns, bool* damping) {
     if (!estop) armed_after_mono_ns_ = now_mono_ns;  // move again only on a newer command
   }
   state_.estop = estop;
-  if (estop) tracking_ = false;  // not a command timeout: the e-stop holds damping
+  if (estop) {
+    tracking_ = false;  // not a command timeout: the e-stop holds damping
+    holding_home_ = false;
+  }
   {
     std::lock_guard lock(mutex_);
-    if (pending_.seq != applied_seq_ && pending_.received_mono_ns > armed_after_mono_ns_) {
+    if (pending_.seq != applied_seq_ && homing_plan_.active()) {
+      applied_seq_ = pending_.seq;  // came in as homing started: set_targets refuses the later ones
+    } else if (pending_.seq != applied_seq_ && pending_.received_mono_ns > armed_after_mono_ns_) {
       applied_seq_ = pending_.seq;
       const double since_last_s = ns_to_s(pending_.received_mono_ns - last_target_mono_ns_);
       const bool stream = tracking_ && since_last_s <= kMaxTargetPeriod_s;
@@ -357,6 +374,7 @@ void MotorChain::build_commands(int64_t now_mono_ns, bool* damping) {
       for (std::size_t i = 0; i < n; ++i) interpolators_[i].set_target(active_targets_.position_rad[i], segment_s);
       last_target_mono_ns_ = pending_.received_mono_ns;
       tracking_ = true;
+      holding_home_ = false;
     }
   }
   const bool fresh = last_command_mono_ns_ > armed_after_mono_ns_ &&
@@ -368,11 +386,20 @@ void MotorChain::build_commands(int64_t now_mono_ns, bool* damping) {
     tracking_ = false;
   }
   if (tracking_) state_.command_timed_out = false;
-  const bool track = state_.lifecycle == ChainLifecycle::kActive && !estop && tracking_;
-  *damping = !track;
+  const bool active = state_.lifecycle == ChainLifecycle::kActive && !estop;
+  const bool track = active && tracking_;
+  const bool hold = active && !tracking_ && holding_home_;
+  const bool to_home = homing_plan_.moving() && !estop;
+  if (to_home) homing_plan_.step();
+  *damping = !(track || hold || to_home);
   for (std::size_t i = 0; i < n; ++i) {
     const auto& m = config_.motors[i];
-    if (track) {
+    if (to_home || hold) {
+      const Setpoint sp = to_home ? homing_plan_.setpoint(i) : Setpoint{*m.home_rad, 0.0};
+      state_.setpoints[i] = sp;
+      commands_[i] = {m.direction * (sp.position_rad - m.offset_rad), m.direction * sp.velocity_rad_s,
+                      m.kp_Nm_per_rad, m.kd_Nm_s_per_rad, 0.0};
+    } else if (track) {
       Setpoint sp = interpolators_[i].step(period_s_);
       sp.position_rad = std::clamp(sp.position_rad, m.min_rad, m.max_rad);
       state_.setpoints[i] = sp;
@@ -489,8 +516,8 @@ void MotorChain::check_safety(int64_t now_mono_ns) {
     // corrupt frame that happens to pass the id checks does not stop the robot, a real fault
     // (reported in every reply) stops it one cycle later.
     const bool fault = dm::is_fault(r.state);
-    const bool disabled = state_.lifecycle == ChainLifecycle::kActive &&
-                          r.state == static_cast<uint8_t>(dm::MotorState::kDisabled);
+    const bool enabled = state_.lifecycle == ChainLifecycle::kActive || homing_plan_.active();
+    const bool disabled = enabled && r.state == static_cast<uint8_t>(dm::MotorState::kDisabled);
     const bool beyond = r.position_rad < m.min_rad - config_.limit_margin_rad ||
                         r.position_rad > m.max_rad + config_.limit_margin_rad;
     suspect_cycles_[i] = fault || disabled || beyond ? suspect_cycles_[i] + 1 : 0;
@@ -510,6 +537,62 @@ void MotorChain::check_safety(int64_t now_mono_ns) {
   }
 }
 
+// ---- homing ---------------------------------------------------------------------------------
+
+void MotorChain::enable_done() {
+  holding_home_ = false;
+  if (!config_.has_home()) {
+    state_.lifecycle = ChainLifecycle::kActive;
+    state_.homed = true;
+    return;
+  }
+  state_.lifecycle = ChainLifecycle::kInactive;
+  state_.homed = false;
+  homing_ = true;
+  homing_plan_.begin();
+  advance_homing();  // the enable replies are the first reading
+}
+
+ChainHoming::Readings MotorChain::homing_readings() const {
+  ChainHoming::Readings readings{};
+  for (std::size_t i = 0; i < config_.motors.size(); ++i) {
+    readings[i] = {replied_[i], state_.motors[i].position_rad, state_.motors[i].limits.pmax_rad};
+  }
+  return readings;
+}
+
+// After each cycle's replies while homing.
+void MotorChain::advance_homing() {
+  const ChainHoming::Readings readings = homing_readings();
+  const bool was_moving = homing_plan_.moving();
+  const ChainHoming::Outcome outcome = homing_plan_.after_replies(readings, state_.estop);
+  state_.home_remaining_rad = homing_plan_.remaining_rad(readings);
+  state_.message = fmt::format("homing: {:.2f} rad to go", state_.home_remaining_rad);
+  if (outcome == ChainHoming::Outcome::kRefused) {
+    counters_.homing_refused.increment();
+    return enter_error(homing_plan_.refusal());
+  }
+  if (outcome == ChainHoming::Outcome::kHomed) return finish_homing();
+  if (homing_plan_.moving() && !was_moving) {
+    spdlog::info("{}: homing from inside the limits: {:.3f} rad to go, {:.1f} s along a straight line",
+                 config_.group, state_.home_remaining_rad, homing_plan_.duration_s());
+  }
+}
+
+void MotorChain::finish_homing() {
+  // Commands that slipped in before this are not applied (set_targets refused the others).
+  armed_after_mono_ns_ = monotonic_ns();
+  homing_ = false;
+  holding_home_ = true;
+  state_.homed = true;
+  state_.message.clear();
+  state_.lifecycle = ChainLifecycle::kActive;
+  spdlog::info("{}: at home (every joint within {} rad of it), holding it until the first command",
+               config_.group, config_.home_tolerance_rad);
+}
+
+// ---- faults and stop ------------------------------------------------------------------------
+
 void MotorChain::enter_error(const std::string& why) {
   if (state_.lifecycle != ChainLifecycle::kError) {
     spdlog::error("{}: {}; every motor damped until an explicit reset (./egomi motor-reset)",
@@ -519,10 +602,14 @@ void MotorChain::enter_error(const std::string& why) {
   state_.message = why;
   suspect_cycles_.fill(0);
   tracking_ = false;
+  holding_home_ = false;
+  homing_plan_.cancel();
+  homing_ = false;
   armed_after_mono_ns_ = monotonic_ns();
 }
 
 void MotorChain::publish() {
+  state_.homing = homing_plan_.active();
   {
     std::lock_guard lock(mutex_);
     published_ = state_;
@@ -531,7 +618,12 @@ void MotorChain::publish() {
 }
 
 void MotorChain::shutdown_motors() {
-  if (state_.lifecycle == ChainLifecycle::kActive || state_.lifecycle == ChainLifecycle::kError) {
+  const bool enabled = state_.lifecycle == ChainLifecycle::kActive ||
+                       state_.lifecycle == ChainLifecycle::kError || homing_plan_.active();
+  homing_plan_.cancel();
+  homing_ = false;
+  holding_home_ = false;
+  if (enabled) {
     tracking_ = false;
     const auto cycles = static_cast<int64_t>(std::ceil(config_.stop_damping_s / period_s_));
     int64_t next = monotonic_ns();

@@ -5,18 +5,28 @@
 //   start-up    registers PMAX/VMAX/TMAX read from every motor and used for scaling,
 //               CTRL_MODE checked and set to MIT, the motor's TIMEOUT register written;
 //               retried until every motor has answered; only then enable (CONFIGURED ->
-//               INACTIVE -> ACTIVE). Active, the chain damps until the first command.
+//               INACTIVE). Without a home the chain is ACTIVE at once and damps until the
+//               first command.
+//   homing      with a home_rad on every joint the chain stays INACTIVE after enable: it
+//               damps while it checks (in two consecutive replies) that every joint is inside
+//               its limits [min_rad, max_rad], refuses to move (ERROR, damping) if one is not,
+//               else follows a straight line in joint space to home (HomingProfile, one step
+//               per cycle) with the configured gains. Once the line is done and every joint is
+//               within home_tolerance_rad of home it is ACTIVE and holds home until the first
+//               command. Commands meanwhile are ignored and counted (command_while_homing);
+//               an e-stop damps, and its release restarts homing from where the joints are.
 //   tracking    25 Hz targets interpolated to the loop rate within velocity and acceleration
 //               limits, clipped to the joint limits; gains per joint from the config unless
 //               the command carries its own.
-//   damping     kp = 0, kd > 0: before the first command, when commands stop for longer than
-//               command_timeout_s (a health fault, cleared by the next command), while the
-//               e-stop is engaged, and in the error state.
+//   damping     kp = 0, kd > 0: before the first command (without a home), when commands
+//               stop for longer than command_timeout_s (a health fault, cleared by the next
+//               command), while the e-stop is engaged, and in the error state.
 //   error       any motor fault code (or a motor that disabled itself), a motor silent for
 //               motor_lost_s, a measured position beyond the limits by more than
-//               limit_margin_rad (each seen in two consecutive cycles), bus-off: every motor damped,
-//               latched (fail-fast) until request_reset(); after a reset the chain moves only
-//               on a command newer than the reset.
+//               limit_margin_rad (each seen in two consecutive cycles), bus-off, a joint
+//               outside its limits when homing would start: every motor damped, latched
+//               (fail-fast) until request_reset(); after a reset the chain homes again (if it
+//               has a home) and moves only on a command newer than the reset.
 //   stop        damping for stop_damping_s, then every motor disabled.
 //
 // Threading: start() spawns the control thread; set_targets(), set_estop(), request_reset(),
@@ -39,6 +49,7 @@
 #include "services/core/loop_monitor.hpp"
 #include "services/motors/chain_config.hpp"
 #include "services/motors/chain_counters.hpp"
+#include "services/motors/chain_homing.hpp"
 #include "services/motors/joint_interpolator.hpp"
 
 namespace egomi::motors {
@@ -67,6 +78,9 @@ struct ChainSnapshot {
   bool estop = false;
   bool damping = true;              // the commands of this cycle were damping
   bool command_timed_out = false;
+  bool homed = true;                // no home configured, or home reached since the last enable
+  bool homing = false;              // enabled and on the way home (lifecycle INACTIVE)
+  double home_remaining_rad = 0.0;  // while homing: the largest |measured - home| of the joints
   uint64_t cycle = 0;
   int64_t stamp_ns = 0;             // newest reply of this cycle (CLOCK_REALTIME)
   std::size_t count = 0;
@@ -84,7 +98,13 @@ struct JointTargets {
   std::array<double, kMaxMotorsPerChain> kd_Nm_s_per_rad{};
 };
 
-enum class TargetResult { kAccepted, kWrongCount, kNotFinite, kGainsOutOfRange };
+enum class TargetResult {
+  kAccepted,
+  kWrongCount,
+  kNotFinite,
+  kGainsOutOfRange,
+  kIgnoredWhileHoming,
+};
 
 class MotorChain {
  public:
@@ -102,7 +122,8 @@ class MotorChain {
   // Damps for stop_damping_s, disables every motor, joins the thread. Idempotent.
   void stop();
 
-  // Rejected targets are counted by reason and leave the previous target in place.
+  // Rejected targets are counted by reason and leave the previous target in place; so are
+  // valid targets that arrive while the chain homes (kIgnoredWhileHoming).
   TargetResult set_targets(const JointTargets& targets);
   void set_estop(bool engaged);
   void request_reset();
@@ -131,6 +152,10 @@ class MotorChain {
   void exchange(int64_t now_mono_ns);
   void handle_frame(const can::CanFrame& frame, int64_t now_mono_ns);
   void check_safety(int64_t now_mono_ns);
+  void enable_done();
+  ChainHoming::Readings homing_readings() const;
+  void advance_homing();
+  void finish_homing();
   void enter_error(const std::string& why);
   void publish();
   void shutdown_motors();
@@ -151,6 +176,7 @@ class MotorChain {
   std::atomic<bool> estop_{false};
   std::atomic<bool> reset_requested_{false};
   std::atomic<bool> stop_requested_{false};
+  std::atomic<bool> homing_{false};  // commands are ignored and counted
   std::thread thread_;
 
   // Control thread only.
@@ -168,6 +194,8 @@ class MotorChain {
   int64_t last_target_mono_ns_ = 0;
   bool tracking_ = false;
   bool estop_seen_ = false;
+  ChainHoming homing_plan_;      // inactive unless the chain has a home
+  bool holding_home_ = false;    // homed, no command yet: home held with the configured gains
 };
 
 }  // namespace egomi::motors

@@ -2,6 +2,8 @@
 # UDP multicast on loopback), and the joint drivers as real processes over DDS.
 egomi_add_test(NAME motor_chain_sim_test SOURCES motor_chain_sim_test.cpp
   LIBS egomi_motors egomi_dm_sim egomi_test_support LABEL integration TIMEOUT 180)
+egomi_add_test(NAME motor_chain_homing_test SOURCES motor_chain_homing_test.cpp
+  LIBS egomi_motors egomi_dm_sim egomi_test_support LABEL integration TIMEOUT 180)
 egomi_add_test(NAME joint_driver_dds_test SOURCES joint_driver_dds_test.cpp
   LIBS egomi_motors egomi_dm_sim egomi_dds egomi_test_support LABEL integration TIMEOUT 240 LOCK dev_shm)
 add_dependencies(joint_driver_dds_test egomi_neck_driver egomi_motor_reset)

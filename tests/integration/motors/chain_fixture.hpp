@@ -84,8 +84,10 @@ struct SeenCommand {
 
 class ChainOnSim : public ::testing::Test {
  protected:
-  // Starts the simulator with `motors`, the sniffer, then the chain (unless start_chain false).
-  void start(std::vector<dm::MotorConfig> motors, ChainConfig config, bool start_chain = true) {
+  // Starts the simulator with `motors`, the sniffer, then the chain (unless start_chain false);
+  // `on_state` gets the chain's snapshot of every cycle, on the chain's control thread.
+  void start(std::vector<dm::MotorConfig> motors, ChainConfig config, bool start_chain = true,
+             MotorChain::StateCallback on_state = nullptr) {
     const std::string url = config.bus_url;
     url_ = url;
     dm::SimRunnerOptions o;
@@ -95,7 +97,8 @@ class ChainOnSim : public ::testing::Test {
     sim_->start();
     sniffer_bus_ = can::open_bus(url);
     sniffer_ = std::thread([this] { sniff(); });
-    chain_ = std::make_unique<MotorChain>(std::move(config), can::open_bus(url), errors_, loop_, nullptr);
+    chain_ = std::make_unique<MotorChain>(std::move(config), can::open_bus(url), errors_, loop_,
+                                          std::move(on_state));
     if (start_chain) chain_->start();
   }
 

@@ -2,7 +2,10 @@
 // this test) over the userspace CAN bus: a command on joints/neck/command moves the motors and
 // the measured joints come back on joints/neck/state; a NaN command is rejected and counted on
 // health; the e-stop topic damps every motor; an injected motor fault holds ERROR until
-// `egomi_motor_reset`; SIGTERM damps, then disables the motors, and the process exits 0.
+// `egomi_motor_reset`; SIGTERM damps, then disables the motors, and the process exits 0. With
+// a home configured and the motors elsewhere, the driver reports INACTIVE with "homing neck:
+// ... rad to go" on health and publishes the joints while homing, counts commands meanwhile,
+// and is ACTIVE once home.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -31,29 +34,39 @@ using egomi::testing::wait_until;
 
 constexpr std::array<double, 6> kPose = {0.3, 0.6, 0.5, -0.2, 0.4, -0.3};
 
-std::string neck_config_yaml(const std::string& bus) {
-  std::string y = "neck_driver:\n  chains:\n    neck:\n      bus: \"" + bus + "\"\n      joints:\n";
+// The neck of yam_chain(); with `home` (one value per joint) a home_rad on every joint and
+// `chain_keys` added to the chain.
+std::string neck_config_yaml(const std::string& bus, const std::vector<double>& home = {},
+                             const std::string& chain_keys = "") {
+  std::string y = "neck_driver:\n  chains:\n    neck:\n      bus: \"" + bus + "\"\n" + chain_keys +
+                  "      joints:\n";
   const ChainConfig c = yam_chain(bus);
-  for (const auto& m : c.motors) {
+  for (std::size_t i = 0; i < c.motors.size(); ++i) {
+    const auto& m = c.motors[i];
     y += "        - {name: " + m.joint + ", id: " + std::to_string(m.id) + ", model: " +
          std::string(dm::model_name(m.model)) + ", min_rad: " + std::to_string(m.min_rad) +
          ", max_rad: " + std::to_string(m.max_rad) + ", kp_Nm_per_rad: " + std::to_string(m.kp_Nm_per_rad) +
-         ", kd_Nm_s_per_rad: " + std::to_string(m.kd_Nm_s_per_rad) + ", max_velocity_rad_s: 3.0}\n";
+         ", kd_Nm_s_per_rad: " + std::to_string(m.kd_Nm_s_per_rad) + ", max_velocity_rad_s: 3.0" +
+         (home.empty() ? std::string() : ", home_rad: " + std::to_string(home[i])) + "}\n";
   }
   return y;
 }
 
 class NeckDriverDds : public ::testing::Test {
  protected:
+  // The simulated motors and the driver's config; a derived fixture changes them.
+  virtual std::vector<dm::MotorConfig> sim_motors() const { return dm::preset_motor_list("yam"); }
+  virtual std::string config_yaml(const std::string& bus) const { return neck_config_yaml(bus); }
+
   void SetUp() override {
     bus_ = unique_bus_url();
     dm::SimRunnerOptions o;
     o.bus_url = bus_;
-    o.bank.motors = dm::preset_motor_list("yam");
+    o.bank.motors = sim_motors();
     sim_ = std::make_unique<dm::SimBusRunner>(o);
     sim_->start();
     config_ = "/tmp/egomi-neck-dds-" + std::to_string(getpid()) + ".yaml";
-    std::ofstream(config_) << neck_config_yaml(bus_);
+    std::ofstream(config_) << config_yaml(bus_);
     participant_ = dds::Participant::create(egomi::testing::localhost_options(domain_.id(), "neck_test"));
     state_reader_ = std::make_unique<dds::Reader<msg::JointState>>(
         participant_, dds::topics::joint_state("neck"), dds::QosProfile::kSensor,
@@ -235,6 +248,59 @@ TEST_F(NeckDriverDds, SigtermDampsThenDisablesTheMotors) {
   EXPECT_EQ(driver_->terminate(10.0), std::optional<int>(0)) << driver_->stderr_text();
   driver_.reset();
   for (const auto& s : sim_->status()) EXPECT_EQ(s.state, static_cast<uint8_t>(dm::MotorState::kDisabled)) << s.id;
+}
+
+// The neck starts away from its home (the nominal posture), as a real one would after power-up.
+constexpr std::array<double, 6> kHome = {0.0, 2.2, 0.9, -0.271, 0.0, 0.0};
+constexpr std::array<double, 6> kStart = {0.2, 0.5, 0.4, 0.2, -0.3, 0.3};
+
+class NeckDriverHomingDds : public NeckDriverDds {
+ protected:
+  std::vector<dm::MotorConfig> sim_motors() const override {
+    auto motors = dm::preset_motor_list("yam");
+    for (std::size_t i = 0; i < 6; ++i) motors[i].initial_position_rad = kStart[i];
+    return motors;
+  }
+  // The shipped 0.3 rad/s: about 6 s to go 1.7 rad, long enough to see several health messages.
+  std::string config_yaml(const std::string& bus) const override {
+    return neck_config_yaml(bus, std::vector<double>(kHome.begin(), kHome.end()),
+                            "      homing_velocity_rad_s: 0.3\n");
+  }
+  std::string health_message() {
+    std::lock_guard lock(mutex_);
+    return health_.message().to_string();
+  }
+  msg::LifecycleState health_state() {
+    std::lock_guard lock(mutex_);
+    return health_.state();
+  }
+};
+
+TEST_F(NeckDriverHomingDds, InactiveWhileHomingSayingHowFarThenActiveAtHome) {
+  // While homing: INACTIVE on health with the distance to go, and on the state topic.
+  ASSERT_TRUE(wait_until([&] {
+    const std::string m = health_message();
+    return health_state() == msg::LIFECYCLE_INACTIVE && m.find("homing neck: ") != std::string::npos &&
+           m.find(" rad to go") != std::string::npos;
+  }, 15.0)) << health_message() << "\n" << driver_->stderr_text();
+  ASSERT_TRUE(state_is([](const msg::JointState& s) {
+    return s.driver_state() == msg::LIFECYCLE_INACTIVE && s.count() == 6 &&
+           s.position_rad()[1] > kStart[1] + 0.1;
+  }, 10.0)) << "no joint state showing the neck on its way home";
+  // A command meanwhile is ignored and counted.
+  ASSERT_TRUE(command_writer_->wait_for_readers(1, 5.0));
+  send(kStart);
+  ASSERT_TRUE(wait_until([&] { return health_count("neck/command_while_homing") >= 1; }, 5.0));
+  // Home: ACTIVE, the message gone, the joints there and held.
+  ASSERT_TRUE(driver_state_is(msg::LIFECYCLE_ACTIVE, 30.0)) << health_message();
+  EXPECT_TRUE(sim_at(kHome, 0.03));
+  ASSERT_TRUE(wait_until(
+      [&] { return health_state() == msg::LIFECYCLE_ACTIVE && health_message().empty(); }, 5.0))
+      << health_message();
+  EXPECT_FALSE(sim_all_damped());
+  EXPECT_EQ(health_count("neck/command_timeout"), 0u);
+  // Commands are applied from now on.
+  EXPECT_TRUE(command_until(kPose, [&] { return sim_at(kPose, 0.03); }, 5.0));
 }
 
 }  // namespace

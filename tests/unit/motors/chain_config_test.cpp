@@ -1,5 +1,5 @@
 // read_chain_config: the shipped driver configs load, and each kind of mistake in a chain is
-// rejected at start-up with the key named.
+// rejected at start-up with the key named (homes on some joints only, outside the limits too).
 #include "services/motors/chain_config.hpp"
 
 #include <gtest/gtest.h>
@@ -46,6 +46,54 @@ TEST(ChainConfig, ReadsJointsWithDefaultsAndOverrides) {
   EXPECT_DOUBLE_EQ(c.motors[1].offset_rad, 0.5);
   EXPECT_DOUBLE_EQ(c.motors[0].damping_kd_Nm_s_per_rad, 5.0);  // defaults to kd
   EXPECT_DOUBLE_EQ(c.command_timeout_s, 0.1);
+  EXPECT_FALSE(c.has_home());
+  EXPECT_FALSE(c.motors[0].home_rad.has_value());
+  EXPECT_DOUBLE_EQ(c.homing_velocity_rad_s, 0.3);
+  EXPECT_DOUBLE_EQ(c.home_tolerance_rad, 0.02);
+}
+
+// kChain with a home on joint a and on joint b (empty: none).
+std::string with_homes(const std::string& home_a, const std::string& home_b,
+                       const std::string& extra = "") {
+  std::string y = kChain;
+  if (!home_a.empty()) {
+    y.replace(y.find("kd_Nm_s_per_rad: 5}"), 19, "kd_Nm_s_per_rad: 5, home_rad: " + home_a + "}");
+  }
+  if (!home_b.empty()) {
+    y.replace(y.find("master_id: 40}"), 14, "master_id: 40, home_rad: " + home_b + "}");
+  }
+  return y + extra;
+}
+
+TEST(ChainConfig, ReadsHomesAndTheHomingKeys) {
+  const ChainConfig c = read(with_homes("0.5", "0", "homing_velocity_rad_s: 0.5\nhome_tolerance_rad: 0.01\n"));
+  EXPECT_TRUE(c.has_home());
+  EXPECT_DOUBLE_EQ(*c.motors[0].home_rad, 0.5);
+  EXPECT_DOUBLE_EQ(*c.motors[1].home_rad, 0.0);  // on its lower limit: inside
+  EXPECT_DOUBLE_EQ(c.homing_velocity_rad_s, 0.5);
+  EXPECT_DOUBLE_EQ(c.home_tolerance_rad, 0.01);
+}
+
+TEST(ChainConfig, HomesAreOnEveryJointOrNoneAndInsideTheLimits) {
+  // All or none, whichever joint lacks it.
+  std::string e = error_of(with_homes("0.5", ""));
+  EXPECT_NE(e.find("joints[1].home_rad"), std::string::npos) << e;
+  EXPECT_NE(e.find("every joint of a chain or on none"), std::string::npos) << e;
+  EXPECT_NE(e.find("'b' has none"), std::string::npos) << e;
+  e = error_of(with_homes("", "1"));
+  EXPECT_NE(e.find("joints[0].home_rad"), std::string::npos) << e;
+  EXPECT_NE(e.find("'a' has none"), std::string::npos) << e;
+  // Outside [min_rad, max_rad] (b: [0, 2]).
+  e = error_of(with_homes("0.5", "-0.01"));
+  EXPECT_NE(e.find("joints[1].home_rad"), std::string::npos) << e;
+  EXPECT_NE(e.find("inside the joint's limits"), std::string::npos) << e;
+  e = error_of(with_homes("1.5", "1"));
+  EXPECT_NE(e.find("joints[0].home_rad"), std::string::npos) << e;
+  // The chain keys.
+  e = error_of(with_homes("0.5", "1", "homing_velocity_rad_s: 0\n"));
+  EXPECT_NE(e.find("homing_velocity_rad_s"), std::string::npos) << e;
+  e = error_of(with_homes("0.5", "1", "home_tolerance_rad: -0.1\n"));
+  EXPECT_NE(e.find("home_tolerance_rad"), std::string::npos) << e;
 }
 
 TEST(ChainConfig, RejectsEachMistakeNamingTheKey) {
