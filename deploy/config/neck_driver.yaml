@@ -22,22 +22,24 @@ neck_driver:
       limit_margin_rad: 0.1
       motor_timeout_s: 0.05
       stop_damping_s: 0.2
+      homing_velocity_rad_s: 0.3   # after enable, to every joint's home_rad (docs/motor_drivers.md)
+      home_tolerance_rad: 0.02
       joints:
         - {name: neck_0, id: 1, model: DM4340, min_rad: -2.61799, max_rad: 3.14159,
            kp_Nm_per_rad: 80, kd_Nm_s_per_rad: 5, max_velocity_rad_s: 3.0,
-           max_acceleration_rad_s2: 20.0, max_torque_Nm: 5.0}
+           max_acceleration_rad_s2: 20.0, max_torque_Nm: 5.0, home_rad: 0}
         - {name: neck_1, id: 2, model: DM4340, min_rad: 0, max_rad: 3.66519,
            kp_Nm_per_rad: 80, kd_Nm_s_per_rad: 5, max_velocity_rad_s: 3.0,
-           max_acceleration_rad_s2: 20.0, max_torque_Nm: 5.0}
+           max_acceleration_rad_s2: 20.0, max_torque_Nm: 5.0, home_rad: 2.2}
         - {name: neck_2, id: 3, model: DM4340, min_rad: 0, max_rad: 3.14159,
            kp_Nm_per_rad: 80, kd_Nm_s_per_rad: 5, max_velocity_rad_s: 3.0,
-           max_acceleration_rad_s2: 20.0, max_torque_Nm: 5.0}
+           max_acceleration_rad_s2: 20.0, max_torque_Nm: 5.0, home_rad: 0.9}
         - {name: neck_3, id: 4, model: DM4310, min_rad: -1.69297, max_rad: 1.5708,
            kp_Nm_per_rad: 10, kd_Nm_s_per_rad: 1.5, max_velocity_rad_s: 3.0,
-           max_acceleration_rad_s2: 20.0, max_torque_Nm: 2.0}
+           max_acceleration_rad_s2: 20.0, max_torque_Nm: 2.0, home_rad: -0.271}
         - {name: neck_4, id: 5, model: DM4310, min_rad: -1.5708, max_rad: 1.5708,
            kp_Nm_per_rad: 10, kd_Nm_s_per_rad: 1.5, max_velocity_rad_s: 3.0,
-           max_acceleration_rad_s2: 20.0, max_torque_Nm: 2.0}
+           max_acceleration_rad_s2: 20.0, max_torque_Nm: 2.0, home_rad: 0}
         - {name: neck_5, id: 6, model: DM4310, min_rad: -2.0944, max_rad: 2.0944,
            kp_Nm_per_rad: 10, kd_Nm_s_per_rad: 1.5, max_velocity_rad_s: 3.0,
-           max_acceleration_rad_s2: 20.0, max_torque_Nm: 2.0}
+           max_acceleration_rad_s2: 20.0, max_torque_Nm: 2.0, home_rad: 0}

@@ -16,21 +16,28 @@ common:
     health_period_s: 1.0
 
 # ---- hardware simulators --------------------------------------------------------------------
+# Each simulated joint starts at its driver's home_rad (initial_position_rad, motor frame = joint
+# frame here: no direction or offset), so the drivers' homing is immediate. The neck's home is
+# its nominal posture; its zero pose would sit on the lower limits of neck_1 and neck_2.
 motor_sim_torso:      # arm_driver.chains.torso
   bus: "udp:239.74.163.11:43113"
   motors: "1:DM6248,2:DM6248,3:DM6248,4:DM6248,5:DM8009,6:DM8009"
+  initial_position_rad: [0, 0, 0, 0, 0, 0]
   bitrate: 1000000
 motor_sim_arm_left:   # arm_driver.chains.arm_left
   bus: "udp:239.74.163.12:43113"
   motors: "1:DM8009,2:DM8009,3:DM4340,4:DM4340,5:DM4310,6:DM4310,7:DM4310"
+  initial_position_rad: [0, 0, 0, 0, 0, 0, 0]
   bitrate: 1000000
 motor_sim_arm_right:  # arm_driver.chains.arm_right
   bus: "udp:239.74.163.13:43113"
   motors: "1:DM8009,2:DM8009,3:DM4340,4:DM4340,5:DM4310,6:DM4310,7:DM4310"
+  initial_position_rad: [0, 0, 0, 0, 0, 0, 0]
   bitrate: 1000000
 motor_sim_neck:       # neck_driver.chains.neck (the YAM: 3 x DM4340, 3 x DM4310)
   bus: "udp:239.74.163.10:43113"
   motors: "1:DM4340,2:DM4340,3:DM4340,4:DM4310,5:DM4310,6:DM4310"
+  initial_position_rad: [0, 2.2, 0.9, -0.271, 0, 0]   # neck_driver's home_rad (q_nom)
   bitrate: 1000000
 
 gripper_sim_left:
@@ -56,25 +63,27 @@ arm_driver:
       limit_margin_rad: 0.1
       motor_timeout_s: 0.5
       stop_damping_s: 0.2
+      homing_velocity_rad_s: 0.3   # after enable, to every joint's home_rad (docs/motor_drivers.md)
+      home_tolerance_rad: 0.02
       joints:
         - {name: torso_0, id: 1, model: DM6248, min_rad: -0.261799388, max_rad: 0.261799388,
            kp_Nm_per_rad: 100, kd_Nm_s_per_rad: 5, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
         - {name: torso_1, id: 2, model: DM6248, min_rad: -0.523598776, max_rad: 1.570796327,
            kp_Nm_per_rad: 100, kd_Nm_s_per_rad: 5, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
         - {name: torso_2, id: 3, model: DM6248, min_rad: -2.617993878, max_rad: 1.570796327,
            kp_Nm_per_rad: 100, kd_Nm_s_per_rad: 5, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
         - {name: torso_3, id: 4, model: DM6248, min_rad: -0.785398163, max_rad: 1.570796327,
            kp_Nm_per_rad: 100, kd_Nm_s_per_rad: 5, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
         - {name: torso_4, id: 5, model: DM8009, min_rad: -0.523598776, max_rad: 0.523598776,
            kp_Nm_per_rad: 100, kd_Nm_s_per_rad: 5, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
         - {name: torso_5, id: 6, model: DM8009, min_rad: -2.35619449, max_rad: 2.35619449,
            kp_Nm_per_rad: 100, kd_Nm_s_per_rad: 5, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
     arm_left:
       bus: "udp:239.74.163.12:43113"
       rate_hz: 250
@@ -84,28 +93,30 @@ arm_driver:
       limit_margin_rad: 0.1
       motor_timeout_s: 0.5
       stop_damping_s: 0.2
+      homing_velocity_rad_s: 0.3   # after enable, to every joint's home_rad (docs/motor_drivers.md)
+      home_tolerance_rad: 0.02
       joints:
         - {name: left_arm_0, id: 1, model: DM8009, min_rad: -3.141592654, max_rad: 3.141592654,
            kp_Nm_per_rad: 60, kd_Nm_s_per_rad: 3, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
         - {name: left_arm_1, id: 2, model: DM8009, min_rad: -0.017453293, max_rad: 3.141592654,
            kp_Nm_per_rad: 60, kd_Nm_s_per_rad: 3, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
         - {name: left_arm_2, id: 3, model: DM4340, min_rad: -3.141592654, max_rad: 3.141592654,
            kp_Nm_per_rad: 40, kd_Nm_s_per_rad: 2, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
         - {name: left_arm_3, id: 4, model: DM4340, min_rad: -2.617993878, max_rad: 0.017453293,
            kp_Nm_per_rad: 40, kd_Nm_s_per_rad: 2, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
         - {name: left_arm_4, id: 5, model: DM4310, min_rad: -3.141592654, max_rad: 3.141592654,
            kp_Nm_per_rad: 10, kd_Nm_s_per_rad: 1, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
         - {name: left_arm_5, id: 6, model: DM4310, min_rad: -1.570796327, max_rad: 1.919862177,
            kp_Nm_per_rad: 10, kd_Nm_s_per_rad: 1, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
         - {name: left_arm_6, id: 7, model: DM4310, min_rad: -2.70526034, max_rad: 2.70526034,
            kp_Nm_per_rad: 10, kd_Nm_s_per_rad: 1, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
     arm_right:
       bus: "udp:239.74.163.13:43113"
       rate_hz: 250
@@ -115,28 +126,30 @@ arm_driver:
       limit_margin_rad: 0.1
       motor_timeout_s: 0.5
       stop_damping_s: 0.2
+      homing_velocity_rad_s: 0.3   # after enable, to every joint's home_rad (docs/motor_drivers.md)
+      home_tolerance_rad: 0.02
       joints:
         - {name: right_arm_0, id: 1, model: DM8009, min_rad: -3.141592654, max_rad: 3.141592654,
            kp_Nm_per_rad: 60, kd_Nm_s_per_rad: 3, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
         - {name: right_arm_1, id: 2, model: DM8009, min_rad: -3.141592654, max_rad: 0.017453293,
            kp_Nm_per_rad: 60, kd_Nm_s_per_rad: 3, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
         - {name: right_arm_2, id: 3, model: DM4340, min_rad: -3.141592654, max_rad: 3.141592654,
            kp_Nm_per_rad: 40, kd_Nm_s_per_rad: 2, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
         - {name: right_arm_3, id: 4, model: DM4340, min_rad: -2.617993878, max_rad: 0.017453293,
            kp_Nm_per_rad: 40, kd_Nm_s_per_rad: 2, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
         - {name: right_arm_4, id: 5, model: DM4310, min_rad: -3.141592654, max_rad: 3.141592654,
            kp_Nm_per_rad: 10, kd_Nm_s_per_rad: 1, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
         - {name: right_arm_5, id: 6, model: DM4310, min_rad: -1.570796327, max_rad: 1.919862177,
            kp_Nm_per_rad: 10, kd_Nm_s_per_rad: 1, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
         - {name: right_arm_6, id: 7, model: DM4310, min_rad: -2.70526034, max_rad: 2.70526034,
            kp_Nm_per_rad: 10, kd_Nm_s_per_rad: 1, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
 
 neck_driver:
   estop_on_publisher_loss: true
@@ -150,25 +163,27 @@ neck_driver:
       limit_margin_rad: 0.1
       motor_timeout_s: 0.5
       stop_damping_s: 0.2
+      homing_velocity_rad_s: 0.3   # after enable, to every joint's home_rad (docs/motor_drivers.md)
+      home_tolerance_rad: 0.02
       joints:
         - {name: neck_0, id: 1, model: DM4340, min_rad: -2.61799, max_rad: 3.14159,
            kp_Nm_per_rad: 80, kd_Nm_s_per_rad: 5, max_velocity_rad_s: 3.0,
-           max_acceleration_rad_s2: 20.0, max_torque_Nm: 5.0}
+           max_acceleration_rad_s2: 20.0, max_torque_Nm: 5.0, home_rad: 0}
         - {name: neck_1, id: 2, model: DM4340, min_rad: 0, max_rad: 3.66519,
            kp_Nm_per_rad: 80, kd_Nm_s_per_rad: 5, max_velocity_rad_s: 3.0,
-           max_acceleration_rad_s2: 20.0, max_torque_Nm: 5.0}
+           max_acceleration_rad_s2: 20.0, max_torque_Nm: 5.0, home_rad: 2.2}
         - {name: neck_2, id: 3, model: DM4340, min_rad: 0, max_rad: 3.14159,
            kp_Nm_per_rad: 80, kd_Nm_s_per_rad: 5, max_velocity_rad_s: 3.0,
-           max_acceleration_rad_s2: 20.0, max_torque_Nm: 5.0}
+           max_acceleration_rad_s2: 20.0, max_torque_Nm: 5.0, home_rad: 0.9}
         - {name: neck_3, id: 4, model: DM4310, min_rad: -1.69297, max_rad: 1.5708,
            kp_Nm_per_rad: 10, kd_Nm_s_per_rad: 1.5, max_velocity_rad_s: 3.0,
-           max_acceleration_rad_s2: 20.0, max_torque_Nm: 2.0}
+           max_acceleration_rad_s2: 20.0, max_torque_Nm: 2.0, home_rad: -0.271}
         - {name: neck_4, id: 5, model: DM4310, min_rad: -1.5708, max_rad: 1.5708,
            kp_Nm_per_rad: 10, kd_Nm_s_per_rad: 1.5, max_velocity_rad_s: 3.0,
-           max_acceleration_rad_s2: 20.0, max_torque_Nm: 2.0}
+           max_acceleration_rad_s2: 20.0, max_torque_Nm: 2.0, home_rad: 0}
         - {name: neck_5, id: 6, model: DM4310, min_rad: -2.0944, max_rad: 2.0944,
            kp_Nm_per_rad: 10, kd_Nm_s_per_rad: 1.5, max_velocity_rad_s: 3.0,
-           max_acceleration_rad_s2: 20.0, max_torque_Nm: 2.0}
+           max_acceleration_rad_s2: 20.0, max_torque_Nm: 2.0, home_rad: 0}
 
 gripper_left:
   side: left
@@ -206,6 +221,8 @@ sparks_svc:
 policy_gateway:
   server:
     url: ws://127.0.0.1:8000   # egomi_replay_server's default (egomi_replay_server.service)
+  robot:
+    wait_for_home: [arm_driver, neck_driver]   # no observation before the robot is home
 
 # ---- capture --------------------------------------------------------------------------------
 camera_svc:
@@ -244,11 +261,12 @@ episode_monitor:
                       camera_svc, sparks_svc, policy_gateway]
   thresholds:
     hand_position_p95_m: 0.03
-    head_rotation_p95_rad: 0.45        # the head: wide, see docs/demo.md "The head"
+    head_rotation_p95_rad: 0.035       # 2 degrees: the head meets the hands' standard
+    head_position_p95_m: 0.01
     demo_hand_position_p95_m: 0.08
     demo_head_rotation_p95_rad: 0.7
     ik_body_saturation_max_fraction: 0.2
-    ik_head_saturation_max_fraction: 0.95
+    ik_head_saturation_max_fraction: 0.02
     inference_latency_p99_max_ms: 250
     control_jitter_p99_max_ms: 15
     dropped_max_fraction: 0.01

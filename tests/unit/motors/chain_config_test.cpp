@@ -1,5 +1,6 @@
-// read_chain_config: the shipped driver configs load, and each kind of mistake in a chain is
-// rejected at start-up with the key named (homes on some joints only, outside the limits too).
+// read_chain_config: the shipped driver configs load (with their homes, which the simulators of
+// sim.yaml start at), and each kind of mistake in a chain is rejected at start-up with the key
+// named.
 #include "services/motors/chain_config.hpp"
 
 #include <gtest/gtest.h>
@@ -124,6 +125,46 @@ TEST(ChainConfig, TheShippedDriverConfigsLoad) {
       const ChainConfig c = read_chain_config(chains.child(g), g);
       EXPECT_GE(c.motors.size(), 6u);
       EXPECT_LE(c.motors.size(), kMaxMotorsPerChain);
+      EXPECT_TRUE(c.has_home()) << g;
+    }
+  }
+}
+
+// The neck homes to its nominal posture (its zero pose is on the limits of neck_1 and neck_2),
+// the torso and arms to their zero pose; in sim.yaml every simulated motor starts at its
+// joint's home (in the motor's frame), so homing in the simulated stack is immediate.
+TEST(ChainConfig, SimulatorsStartAtTheDriversHomes) {
+  const auto shipped = [](const std::string& file, const std::string& driver, const std::string& group) {
+    const auto cfg = config::ConfigFile::load(std::string(EGOMI_SOURCE_DIR) + "/deploy/config/" + file);
+    return read_chain_config(cfg.section(driver).child("chains").child(group), group);
+  };
+  const ChainConfig neck = shipped("neck_driver.yaml", "neck_driver", "neck");
+  const std::vector<double> q_nom = {0.0, 2.2, 0.9, -0.271, 0.0, 0.0};
+  ASSERT_EQ(neck.motors.size(), q_nom.size());
+  for (std::size_t i = 0; i < q_nom.size(); ++i) EXPECT_DOUBLE_EQ(*neck.motors[i].home_rad, q_nom[i]) << i;
+  for (const char* g : {"torso", "arm_left", "arm_right"}) {
+    for (const auto& m : shipped("arm_driver.yaml", "arm_driver", g).motors) {
+      EXPECT_EQ(*m.home_rad, 0.0) << m.joint;
+    }
+  }
+  const auto sim = config::ConfigFile::load(std::string(EGOMI_SOURCE_DIR) + "/deploy/config/sim.yaml");
+  for (const auto& [driver, group] : std::vector<std::pair<std::string, std::string>>{
+           {"neck_driver", "neck"},
+           {"arm_driver", "torso"},
+           {"arm_driver", "arm_left"},
+           {"arm_driver", "arm_right"}}) {
+    SCOPED_TRACE(group);
+    const ChainConfig c = read_chain_config(sim.section(driver).child("chains").child(group), group);
+    const ChainConfig standalone = shipped(driver + ".yaml", driver, group);
+    const auto initial =
+        sim.section("motor_sim_" + group).require<std::vector<double>>("initial_position_rad");
+    ASSERT_EQ(initial.size(), c.motors.size());
+    for (std::size_t i = 0; i < c.motors.size(); ++i) {
+      const auto& m = c.motors[i];
+      ASSERT_TRUE(m.home_rad.has_value()) << m.joint;
+      EXPECT_DOUBLE_EQ(*m.home_rad, *standalone.motors[i].home_rad)
+          << m.joint << ": sim.yaml and " << driver << ".yaml";
+      EXPECT_NEAR(m.direction * initial[i] + m.offset_rad, *m.home_rad, 1e-9) << m.joint;
     }
   }
 }
