@@ -4,7 +4,9 @@
 // trajectories (FK of smooth joint paths, 50 Hz). Success for both: the result's TCP within
 // 1 mm and 0.01 rad of the target (checked with our FK). Chains: 7-DoF right arm (torso
 // fixed), 20-DoF body (KDL has no two-tip chain solver: it runs the 13-DoF torso + right
-// arm chain of the same targets), 6-DoF neck with the camera offset.
+// arm chain of the same targets), 6-DoF neck with the camera offset. Then the head-envelope
+// rows: human head motions solved tick by tick as ik_svc's head thread does, the new head
+// design beside the old one (head_envelope_bench.hpp).
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolverpos_nr_jl.hpp>
 #include <kdl/chainiksolvervel_pinv.hpp>
@@ -19,6 +21,7 @@
 #include "services/math/se3.hpp"
 #include "tests/bench/bench_report.hpp"
 #include "tests/bench/bench_options.hpp"
+#include "tests/bench/ik_svc/head_envelope_bench.hpp"
 #include "tests/unit/ik_svc/kdl_reference.hpp"
 
 namespace egomi::ik {
@@ -235,12 +238,18 @@ void add_rows(bench::BenchReport& report, const std::string& name, const std::st
   report.add(bench::BenchRow::measured(name, "samples", static_cast<double>(ours.ms.size()), "solves"));
 }
 
-int run_all(const std::string& json_path, bool quick) {
+int run_all(const std::string& json_path, bool quick, bool head_envelope_only) {
+  bench::BenchReport report("ik");
+  if (head_envelope_only) {
+    add_head_envelope_rows(report, quick);
+    report.print_table();
+    if (!json_path.empty()) report.write_json(json_path);
+    return 0;
+  }
   const RobotScene scene = RobotScene::load(RobotScene::default_scene_path());
   const int random_count = quick ? 300 : 10000;
   const int trajectories = quick ? 3 : 40;
   const int ticks = quick ? 100 : 250;
-  bench::BenchReport report("ik");
   const KinematicChain& right = scene.right_chain();
   const KinematicChain arm(scene.body_model(), "torso_link_5", right.joints().back().child_link, right.X_LE());
   {
@@ -268,6 +277,7 @@ int run_all(const std::string& json_path, bool quick) {
     add_rows(report, "neck6 random", "KDL NR_JL neck6", a, b, "", 0, "", 0, "", 0);
     add_rows(report, "neck6 tracking", "KDL NR_JL neck6", c, d, "", 0, "<= 0.1 ms", 0.1, "", 0);
   }
+  add_head_envelope_rows(report, quick);
   report.print_table();
   if (!json_path.empty()) report.write_json(json_path);
   return 0;
@@ -280,6 +290,8 @@ int main(int argc, char** argv) {
   CLI::App app("Benchmark ik: our NLopt IK beside KDL ChainIkSolverPos_NR_JL", "ik");
   egomi::bench::BenchOptions options;
   egomi::bench::add_bench_options(app, options);
+  bool head_envelope_only = false;
+  app.add_flag("--head-envelope-only", head_envelope_only, "only the head-envelope rows");
   CLI11_PARSE(app, argc, argv);
-  return egomi::ik::run_all(options.json_path, options.quick);
+  return egomi::ik::run_all(options.json_path, options.quick, head_envelope_only);
 }
