@@ -14,6 +14,8 @@
 #include <time.h>
 
 #include <chrono>
+#include <cstdio>
+#include <exception>
 #include <random>
 
 #include "ik_svc/body_solver.hpp"
@@ -293,5 +295,10 @@ int main(int argc, char** argv) {
   bool head_envelope_only = false;
   app.add_flag("--head-envelope-only", head_envelope_only, "only the head-envelope rows");
   CLI11_PARSE(app, argc, argv);
-  return egomi::ik::run_all(options.json_path, options.quick, head_envelope_only);
+  try {
+    return egomi::ik::run_all(options.json_path, options.quick, head_envelope_only);
+  } catch (const std::exception& e) {  // unwinds, so the old-design scene's temporary folder goes
+    std::fprintf(stderr, "egomi_bench_ik: %s\n", e.what());
+    return 1;
+  }
 }
