@@ -168,28 +168,41 @@ void summarize_health(const RunLog& log, double health_lost_s, Summary& s) {
   for (const double v : s.inference_window_p99_ms) s.inference_p99_ms = std::max(s.inference_p99_ms, v);
 }
 
+// The demonstration from frame `first` on, as the replay server serves it: looping back to
+// frame 0 after the last, `count` frames.
+std::vector<math::EeSample> looped_from(const Demonstration& demo, std::size_t first, std::size_t count) {
+  std::vector<math::EeSample> out;
+  if (demo.frames.empty()) return out;
+  out.reserve(count);
+  for (std::size_t k = 0; k < count; ++k) out.push_back(demo.frames[(first + k) % demo.frames.size()]);
+  return out;
+}
+
+// Head rotation weighs against hand positions in the phase search as 10 cm per radian.
+constexpr double kPhaseRotationWeight_m_per_rad = 0.1;
+
 // The demonstration frame the episode began at: the replay server counts frames from its own
-// first request, which a monitor started later does not see. The phase whose demonstration,
-// applied from the anchor, is nearest to the measured hands (mean position error) wins; only
-// phases leaving at least 80 % of the episode inside the demonstration are tried.
+// first request, which a monitor started later does not see, and loops the demonstration. The
+// phase whose demonstration, applied from the anchor, is nearest to the measured effectors
+// (mean hand position error plus the head's rotation error at 10 cm per radian: the hands
+// repeat every few seconds, the head's motion does not) wins; every frame is tried.
 std::size_t demonstration_phase(const Demonstration& demo, const math::EeSample& anchor, const Trajectory& measured,
                                 double episode_s) {
-  const auto n = static_cast<std::ptrdiff_t>(demo.frames.size());
-  const auto needed = static_cast<std::ptrdiff_t>(std::ceil(0.8 * episode_s * demo.fps));
+  const auto count = static_cast<std::size_t>(std::ceil(episode_s * demo.fps)) + 2;
   std::size_t best = 0;
   double best_error = std::numeric_limits<double>::infinity();
-  for (std::ptrdiff_t f = 0; f + needed < n; ++f) {
-    const Trajectory t = demonstration_on_robot(
-        std::vector<math::EeSample>(demo.frames.begin() + f, demo.frames.end()), demo.fps, anchor, 0.0);
+  for (std::size_t f = 0; f < demo.frames.size(); ++f) {
+    const Trajectory t = demonstration_on_robot(looped_from(demo, f, count), demo.fps, anchor, 0.0);
     const ErrorSeries e = errors_against(t, measured);
     double sum = 0.0;
     for (std::size_t i = 0; i < e.t_s.size(); ++i) {
-      sum += e.per_effector[0][i].position_m + e.per_effector[1][i].position_m;
+      sum += e.per_effector[0][i].position_m + e.per_effector[1][i].position_m +
+             kPhaseRotationWeight_m_per_rad * e.per_effector[2][i].rotation_rad;
     }
     const double mean = e.t_s.empty() ? std::numeric_limits<double>::infinity() : sum / static_cast<double>(e.t_s.size());
     if (mean < best_error) {
       best_error = mean;
-      best = static_cast<std::size_t>(f);
+      best = f;
     }
   }
   return best;
@@ -237,7 +250,7 @@ Summary summarize(const RunLog& log, const Demonstration& demo, const Thresholds
     const std::size_t first_frame = demonstration_phase(demo, anchor, after_anchor, s.commanded.t_s.back());
     s.demo_phase_s = static_cast<double>(first_frame) / demo.fps;
     s.demonstration = demonstration_on_robot(
-        std::vector<math::EeSample>(demo.frames.begin() + static_cast<std::ptrdiff_t>(first_frame), demo.frames.end()),
+        looped_from(demo, first_frame, static_cast<std::size_t>(std::ceil(s.commanded.t_s.back() * demo.fps)) + 2),
         demo.fps, anchor, 0.0);
     s.demo_series = errors_against(s.demonstration, after_anchor);
   }
