@@ -21,7 +21,9 @@ BodySolver::BodySolver(const RobotScene& scene, const IkOptions& options, double
                        double w_rotation)
     : solver_(kBodyDof, make_tasks(scene, w_position, w_rotation), scene.body_lower(),
               scene.body_upper(), scene.body_velocity(), options),
-      targets_(2) {}
+      targets_(2) {
+  solver_.set_rest(scene.body_nominal());
+}
 
 IkResult BodySolver::solve(const Eigen::Isometry3d& X_WL_target, const Eigen::Isometry3d& X_WR_target,
                            const Eigen::VectorXd& q_seed, const Eigen::VectorXd& q_prev, double dt_s) {

@@ -1,6 +1,9 @@
 // BodySolver: torso (6) + left arm (7) + right arm (7) = 20 DoF, targets the left and right
 // TCP poses in the world frame W. One IkSolver with two tasks over RobotScene's chains.
-// q layout: [torso 0-5, left arm 6-12, right arm 13-19] (robot_scene.hpp).
+// q layout: [torso 0-5, left arm 6-12, right arm 13-19] (robot_scene.hpp). The rest posture
+// is the scene's nominal body posture: with the middle of the limits the torso drifted towards
+// it through the arms' null space while the hands held their targets, and carried the neck
+// base (and the head camera) away from the head's target.
 //
 // Threading: one solve() at a time (control thread only). Never throws from solve().
 #pragma once

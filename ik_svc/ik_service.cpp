@@ -113,14 +113,14 @@ void IkService::configure(const config::Section& section) {
   warm_start_measured_ = section.one_of("warm_start", {"previous", "measured"}, "previous") == "measured";
   SolverConfig body_defaults;
   body_defaults.options.time_budget_s = 0.4 / rate_hz_;
-  body_defaults.lead_s = kDefaultLead_s;
+  body_defaults.lead_s = kDefaultBodyLead_s;
   body_ = read_solver(section.optional_child("body"), body_defaults);
   const config::Section head = section.optional_child("head");
   SolverConfig head_defaults;
   head_defaults.w_position = 20.0;  // rotation first: where the camera looks matters most
   head_defaults.w_rotation = 40.0;
   head_defaults.options.time_budget_s = 0.2 / rate_hz_;
-  head_defaults.lead_s = kDefaultLead_s;
+  head_defaults.lead_s = kDefaultHeadLead_s;
   head_ = read_solver(head, head_defaults);
   head_torso_measured_ = head.one_of("torso_source", {"solution", "measured"}, "solution") == "measured";
   guard_.emplace(layout_, max_reach_m, min_z_m);

@@ -35,10 +35,11 @@ namespace egomi::ik {
 
 class IkService final : public dds::Service {
  public:
-  // Default lead of both solvers: the delay from a joint command to the measured joints
-  // reaching it (the driver's interpolation over one command period, the motors' tracking,
-  // the feedback), measured in ./egomi demo (docs/ik_svc.md "Latency compensation").
-  static constexpr double kDefaultLead_s = 0.05;
+  // Default leads: the delay from a joint command to the measured joints reaching it (the
+  // driver's interpolation over one command period, the motors' tracking, the feedback),
+  // measured in ./egomi demo (docs/ik_svc.md "Latency compensation").
+  static constexpr double kDefaultBodyLead_s = 0.03;
+  static constexpr double kDefaultHeadLead_s = 0.04;
 
   void configure(const config::Section& section) override;
   int run(dds::Node& node, ShutdownSignal& shutdown) override;

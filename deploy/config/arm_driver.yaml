@@ -66,7 +66,7 @@ arm_driver:
            max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
         - {name: left_arm_3, id: 4, model: DM4340, min_rad: -2.617993878, max_rad: 0.017453293,
            kp_Nm_per_rad: 40, kd_Nm_s_per_rad: 2, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: -1.5708}
         - {name: left_arm_4, id: 5, model: DM4310, min_rad: -3.141592654, max_rad: 3.141592654,
            kp_Nm_per_rad: 10, kd_Nm_s_per_rad: 1, max_velocity_rad_s: 2.0,
            max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
@@ -99,7 +99,7 @@ arm_driver:
            max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
         - {name: right_arm_3, id: 4, model: DM4340, min_rad: -2.617993878, max_rad: 0.017453293,
            kp_Nm_per_rad: 40, kd_Nm_s_per_rad: 2, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: -1.5708}
         - {name: right_arm_4, id: 5, model: DM4310, min_rad: -3.141592654, max_rad: 3.141592654,
            kp_Nm_per_rad: 10, kd_Nm_s_per_rad: 1, max_velocity_rad_s: 2.0,
            max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}

@@ -17,8 +17,9 @@ common:
 
 # ---- hardware simulators --------------------------------------------------------------------
 # Each simulated joint starts at its driver's home_rad (initial_position_rad, motor frame = joint
-# frame here: no direction or offset), so the drivers' homing is immediate. The neck's home is
-# its nominal posture; its zero pose would sit on the lower limits of neck_1 and neck_2.
+# frame here: no direction or offset), so the drivers' homing is immediate. The homes are the
+# robot's nominal posture (ik_svc/robot/egomi_scene.yaml q_nominal_rad): the neck's zero pose
+# would sit on the lower limits of neck_1 and neck_2, the arms' is singular (hanging straight).
 motor_sim_torso:      # arm_driver.chains.torso
   bus: "udp:239.74.163.11:43113"
   motors: "1:DM6248,2:DM6248,3:DM6248,4:DM6248,5:DM8009,6:DM8009"
@@ -27,12 +28,12 @@ motor_sim_torso:      # arm_driver.chains.torso
 motor_sim_arm_left:   # arm_driver.chains.arm_left
   bus: "udp:239.74.163.12:43113"
   motors: "1:DM8009,2:DM8009,3:DM4340,4:DM4340,5:DM4310,6:DM4310,7:DM4310"
-  initial_position_rad: [0, 0, 0, 0, 0, 0, 0]
+  initial_position_rad: [0, 0, 0, -1.5708, 0, 0, 0]   # elbow bent: the arm's home
   bitrate: 1000000
 motor_sim_arm_right:  # arm_driver.chains.arm_right
   bus: "udp:239.74.163.13:43113"
   motors: "1:DM8009,2:DM8009,3:DM4340,4:DM4340,5:DM4310,6:DM4310,7:DM4310"
-  initial_position_rad: [0, 0, 0, 0, 0, 0, 0]
+  initial_position_rad: [0, 0, 0, -1.5708, 0, 0, 0]   # elbow bent: the arm's home
   bitrate: 1000000
 motor_sim_neck:       # neck_driver.chains.neck (the YAM: 3 x DM4340, 3 x DM4310)
   bus: "udp:239.74.163.10:43113"
@@ -107,7 +108,7 @@ arm_driver:
            max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
         - {name: left_arm_3, id: 4, model: DM4340, min_rad: -2.617993878, max_rad: 0.017453293,
            kp_Nm_per_rad: 40, kd_Nm_s_per_rad: 2, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: -1.5708}
         - {name: left_arm_4, id: 5, model: DM4310, min_rad: -3.141592654, max_rad: 3.141592654,
            kp_Nm_per_rad: 10, kd_Nm_s_per_rad: 1, max_velocity_rad_s: 2.0,
            max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
@@ -140,7 +141,7 @@ arm_driver:
            max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
         - {name: right_arm_3, id: 4, model: DM4340, min_rad: -2.617993878, max_rad: 0.017453293,
            kp_Nm_per_rad: 40, kd_Nm_s_per_rad: 2, max_velocity_rad_s: 2.0,
-           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
+           max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: -1.5708}
         - {name: right_arm_4, id: 5, model: DM4310, min_rad: -3.141592654, max_rad: 3.141592654,
            kp_Nm_per_rad: 10, kd_Nm_s_per_rad: 1, max_velocity_rad_s: 2.0,
            max_acceleration_rad_s2: 10.0, max_torque_Nm: 0.0, home_rad: 0}
@@ -168,22 +169,22 @@ neck_driver:
       joints:
         - {name: neck_0, id: 1, model: DM4340, min_rad: -2.61799, max_rad: 3.14159,
            kp_Nm_per_rad: 80, kd_Nm_s_per_rad: 5, max_velocity_rad_s: 3.0,
-           max_acceleration_rad_s2: 20.0, max_torque_Nm: 5.0, home_rad: 0}
+           max_acceleration_rad_s2: 40.0, max_torque_Nm: 5.0, home_rad: 0}
         - {name: neck_1, id: 2, model: DM4340, min_rad: 0, max_rad: 3.66519,
            kp_Nm_per_rad: 80, kd_Nm_s_per_rad: 5, max_velocity_rad_s: 3.0,
-           max_acceleration_rad_s2: 20.0, max_torque_Nm: 5.0, home_rad: 2.2}
+           max_acceleration_rad_s2: 40.0, max_torque_Nm: 12.0, home_rad: 2.2}
         - {name: neck_2, id: 3, model: DM4340, min_rad: 0, max_rad: 3.14159,
            kp_Nm_per_rad: 80, kd_Nm_s_per_rad: 5, max_velocity_rad_s: 3.0,
-           max_acceleration_rad_s2: 20.0, max_torque_Nm: 5.0, home_rad: 0.9}
+           max_acceleration_rad_s2: 40.0, max_torque_Nm: 7.0, home_rad: 0.9}
         - {name: neck_3, id: 4, model: DM4310, min_rad: -1.69297, max_rad: 1.5708,
            kp_Nm_per_rad: 10, kd_Nm_s_per_rad: 1.5, max_velocity_rad_s: 3.0,
-           max_acceleration_rad_s2: 20.0, max_torque_Nm: 2.0, home_rad: -0.271}
+           max_acceleration_rad_s2: 40.0, max_torque_Nm: 2.0, home_rad: -0.271}
         - {name: neck_4, id: 5, model: DM4310, min_rad: -1.5708, max_rad: 1.5708,
            kp_Nm_per_rad: 10, kd_Nm_s_per_rad: 1.5, max_velocity_rad_s: 3.0,
-           max_acceleration_rad_s2: 20.0, max_torque_Nm: 2.0, home_rad: 0}
+           max_acceleration_rad_s2: 40.0, max_torque_Nm: 2.0, home_rad: 0}
         - {name: neck_5, id: 6, model: DM4310, min_rad: -2.0944, max_rad: 2.0944,
            kp_Nm_per_rad: 10, kd_Nm_s_per_rad: 1.5, max_velocity_rad_s: 3.0,
-           max_acceleration_rad_s2: 20.0, max_torque_Nm: 2.0, home_rad: 0}
+           max_acceleration_rad_s2: 40.0, max_torque_Nm: 2.0, home_rad: 0}
 
 gripper_left:
   side: left

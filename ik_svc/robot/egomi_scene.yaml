@@ -10,10 +10,11 @@ body:
   # TCP on each flange (X_FT): Robotiq 2F-85 fingertip centre below the flange (calibrate).
   X_FT_left: {xyz: [0.0, 0.0, -0.17], rpy: [0.0, 0.0, 0.0]}
   X_FT_right: {xyz: [0.0, 0.0, -0.17], rpy: [0.0, 0.0, 0.0]}
-  # Nominal posture (rad, body order: torso 0-5, left arm 6-12, right arm 13-19): the
-  # RBY1's zero pose, torso upright and arms hanging. The motor simulators start here and
-  # arm_driver homes here (docs/ik_svc.md "The neck's mount and nominal posture").
-  q_nominal_rad: [0, 0, 0, 0, 0, 0,  0, 0, 0, 0, 0, 0, 0,  0, 0, 0, 0, 0, 0, 0]
+  # Nominal posture (rad, body order: torso 0-5, left arm 6-12, right arm 13-19): torso
+  # upright, elbows bent 90 degrees with the forearms forward (the zero pose, arms hanging
+  # straight, is singular). The body solver's rest posture; the motor simulators start here
+  # and arm_driver homes here (docs/ik_svc.md "The neck's mount and nominal posture").
+  q_nominal_rad: [0, 0, 0, 0, 0, 0,  0, 0, 0, -1.5708, 0, 0, 0,  0, 0, 0, -1.5708, 0, 0, 0]
 neck:
   urdf: egomi_yam_neck.urdf
   root_link: neck_base

@@ -13,3 +13,5 @@ egomi_add_test(NAME ik_solver_test SOURCES ik_solver_test.cpp LIBS egomi_ik LABE
 egomi_add_test(NAME ik_target_guard_test SOURCES target_guard_test.cpp LIBS egomi_ik LABEL unit)
 egomi_add_test(NAME ik_joint_jump_guard_test SOURCES joint_jump_guard_test.cpp LIBS egomi_ik LABEL unit)
 egomi_add_test(NAME ik_head_mount_test SOURCES head_mount_test.cpp LIBS egomi_ik LABEL unit)
+egomi_add_test(NAME ik_nominal_posture_test SOURCES nominal_posture_test.cpp LIBS egomi_ik egomi_motors LABEL unit)
+target_compile_definitions(ik_nominal_posture_test PRIVATE EGOMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -130,23 +130,15 @@ TEST(ChainConfig, TheShippedDriverConfigsLoad) {
   }
 }
 
-// The neck homes to its nominal posture (its zero pose is on the limits of neck_1 and neck_2),
-// the torso and arms to their zero pose; in sim.yaml every simulated motor starts at its
-// joint's home (in the motor's frame), so homing in the simulated stack is immediate.
+// In sim.yaml every simulated motor starts at its joint's home (in the motor's frame), and the
+// drivers' sections there home where the drivers' own files do, so homing in the simulated
+// stack is immediate.
 TEST(ChainConfig, SimulatorsStartAtTheDriversHomes) {
   const auto shipped = [](const std::string& file, const std::string& driver, const std::string& group) {
     const auto cfg = config::ConfigFile::load(std::string(EGOMI_SOURCE_DIR) + "/deploy/config/" + file);
     return read_chain_config(cfg.section(driver).child("chains").child(group), group);
   };
-  const ChainConfig neck = shipped("neck_driver.yaml", "neck_driver", "neck");
-  const std::vector<double> q_nom = {0.0, 2.2, 0.9, -0.271, 0.0, 0.0};
-  ASSERT_EQ(neck.motors.size(), q_nom.size());
-  for (std::size_t i = 0; i < q_nom.size(); ++i) EXPECT_DOUBLE_EQ(*neck.motors[i].home_rad, q_nom[i]) << i;
-  for (const char* g : {"torso", "arm_left", "arm_right"}) {
-    for (const auto& m : shipped("arm_driver.yaml", "arm_driver", g).motors) {
-      EXPECT_EQ(*m.home_rad, 0.0) << m.joint;
-    }
-  }
+  // The homes are the scene's nominal posture: tests/unit/ik_svc/nominal_posture_test.cpp.
   const auto sim = config::ConfigFile::load(std::string(EGOMI_SOURCE_DIR) + "/deploy/config/sim.yaml");
   for (const auto& [driver, group] : std::vector<std::pair<std::string, std::string>>{
            {"neck_driver", "neck"},
