@@ -265,7 +265,7 @@ episode_monitor:
     head_rotation_p95_rad: 0.035       # 2 degrees: the head meets the hands' standard
     head_position_p95_m: 0.01
     demo_hand_position_p95_m: 0.08
-    demo_head_rotation_p95_rad: 0.7
+    demo_head_rotation_p95_rad: 0.15   # 8.6 degrees (measured 1.8-5.1)
     ik_body_saturation_max_fraction: 0.2
     ik_head_saturation_max_fraction: 0.02
     inference_latency_p99_max_ms: 250

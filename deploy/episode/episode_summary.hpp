@@ -17,7 +17,7 @@ struct Thresholds {
   double head_rotation_p95_rad = 0.035;     // 2 degrees: the head meets the hands' standard
   double head_position_p95_m = 0.01;
   double demo_hand_position_p95_m = 0.08;   // measured vs the demonstration on the robot
-  double demo_head_rotation_p95_rad = 0.7;
+  double demo_head_rotation_p95_rad = 0.15;
   double ik_body_saturation_max_fraction = 0.2;  // solves outside tolerance
   double ik_head_saturation_max_fraction = 0.02;
   double inference_latency_p99_max_ms = 250.0;
