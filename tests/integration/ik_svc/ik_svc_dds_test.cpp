@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
+#include <optional>
 #include <filesystem>
 #include <fstream>
 #include <atomic>
@@ -45,6 +47,35 @@ msg::JointState joint_state(const Eigen::VectorXd& q, int64_t stamp_ns) {
   return s;
 }
 
+// The test's side of ik_svc's topics: a command reader per group (the latest command and the
+// count in `seen`), a joint-state writer per group and the target writer.
+struct IkPeer {
+  explicit IkPeer(const testing::DomainLease& domain)
+      : participant(dds::Participant::create(testing::localhost_options(domain.id(), "test"))) {
+    for (std::size_t g = 0; g < 4; ++g) {
+      cmd_readers.push_back(std::make_unique<dds::Reader<msg::JointCommand>>(
+          participant, topics::joint_command(kGroupNames[g]), QosProfile::kCommand,
+          [this, g](const msg::JointCommand& c, const dds::SampleMeta&) {
+            const std::lock_guard<std::mutex> lock(seen.mutex);
+            Eigen::VectorXd q(c.count());
+            for (int i = 0; i < c.count(); ++i) q[i] = c.position_rad()[static_cast<std::size_t>(i)];
+            seen.command[g] = q;
+            ++seen.commands[g];
+          }));
+      state_writers.push_back(std::make_unique<dds::Writer<msg::JointState>>(
+          participant, topics::joint_state(kGroupNames[g]), QosProfile::kSensor));
+    }
+    target_writer = std::make_unique<dds::Writer<msg::EeTarget>>(participant, std::string(topics::kTargetEe),
+                                                                 QosProfile::kCommand);
+  }
+
+  std::shared_ptr<dds::Participant> participant;
+  Observed seen;
+  std::vector<std::unique_ptr<dds::Reader<msg::JointCommand>>> cmd_readers;
+  std::vector<std::unique_ptr<dds::Writer<msg::JointState>>> state_writers;
+  std::unique_ptr<dds::Writer<msg::EeTarget>> target_writer;
+};
+
 TEST(IkSvcDdsTest, TargetInJointCommandsOutAndFkStateWithMeasurementStamps) {
   const RobotScene scene = RobotScene::load(RobotScene::default_scene_path());
   const testing::ShmSnapshot shm;
@@ -62,20 +93,12 @@ TEST(IkSvcDdsTest, TargetInJointCommandsOutAndFkStateWithMeasurementStamps) {
   const math::EeVector goal_v = math::pack_ee(goal);
   {
     testing::Process svc(testing::project_binary("egomi_ik_svc"), {"--domain", domain.str()});
-    auto participant = dds::Participant::create(testing::localhost_options(domain.id(), "test"));
-    Observed seen;
-    std::vector<std::unique_ptr<dds::Reader<msg::JointCommand>>> cmd_readers;
-    for (std::size_t g = 0; g < 4; ++g) {
-      cmd_readers.push_back(std::make_unique<dds::Reader<msg::JointCommand>>(
-          participant, topics::joint_command(kGroupNames[g]), QosProfile::kCommand,
-          [&, g](const msg::JointCommand& c, const dds::SampleMeta&) {
-            const std::lock_guard<std::mutex> lock(seen.mutex);
-            Eigen::VectorXd q(c.count());
-            for (int i = 0; i < c.count(); ++i) q[i] = c.position_rad()[static_cast<std::size_t>(i)];
-            seen.command[g] = q;
-            ++seen.commands[g];
-          }));
-    }
+    IkPeer peer(domain);
+    auto& participant = peer.participant;
+    auto& seen = peer.seen;
+    auto& cmd_readers = peer.cmd_readers;
+    auto& state_writers = peer.state_writers;
+    auto& target_writer = *peer.target_writer;
     dds::Reader<msg::EeState> state_reader(participant, std::string(topics::kStateEe), QosProfile::kSensor,
                                            [&](const msg::EeState& s, const dds::SampleMeta&) {
                                              const std::lock_guard<std::mutex> lock(seen.mutex);
@@ -91,12 +114,6 @@ TEST(IkSvcDdsTest, TargetInJointCommandsOutAndFkStateWithMeasurementStamps) {
                                                }
                                              }
                                            });
-    std::vector<std::unique_ptr<dds::Writer<msg::JointState>>> state_writers;
-    for (std::size_t g = 0; g < 4; ++g) {
-      state_writers.push_back(std::make_unique<dds::Writer<msg::JointState>>(
-          participant, topics::joint_state(kGroupNames[g]), QosProfile::kSensor));
-    }
-    dds::Writer<msg::EeTarget> target_writer(participant, std::string(topics::kTargetEe), QosProfile::kCommand);
     ASSERT_TRUE(target_writer.wait_for_readers(1, 15.0)) << svc.stderr_text();
     const int64_t measured_stamp_ns = realtime_ns();
     const std::array<Eigen::VectorXd, 4> q_groups = {q_body.head<6>(), q_body.segment<7>(6),
@@ -176,6 +193,87 @@ TEST(IkSvcDdsTest, TargetInJointCommandsOutAndFkStateWithMeasurementStamps) {
     EXPECT_EQ(svc.terminate(10.0), std::optional<int>(0)) << svc.stderr_text();
   }
   EXPECT_EQ(shm.added(), std::vector<std::string>{}) << "left in /dev/shm after a clean stop";
+}
+
+// Latency compensation: a target that carries a twist is solved ahead of its stamp, by at least
+// the solver's lead (0.04 s head, 0.03 s body) and at most max_extrapolation_s (0.2 s); a
+// target without a twist is solved as it is. The head yaws at 1 rad/s, the left hand rises
+// at 0.1 m/s; the robot is measured at its nominal posture.
+TEST(IkSvcDdsTest, ATargetWithATwistIsSolvedAheadByTheLead) {
+  const RobotScene scene = RobotScene::load(RobotScene::default_scene_path());
+  const testing::DomainLease domain;
+  const Eigen::VectorXd q_body = scene.body_nominal();
+  const Eigen::VectorXd q_neck = scene.neck_nominal();
+  math::EeSample goal;
+  goal.X_WL = scene.X_WL(q_body);
+  goal.X_WR = scene.X_WR(q_body);
+  goal.X_WH = scene.X_WC(q_body.head<kTorsoDof>(), q_neck);
+  const math::EeVector goal_v = math::pack_ee(goal);
+  testing::Process svc(testing::project_binary("egomi_ik_svc"), {"--domain", domain.str()});
+  IkPeer peer(domain);
+  auto& participant = peer.participant;
+  auto& seen = peer.seen;
+  auto& state_writers = peer.state_writers;
+  auto& target_writer = *peer.target_writer;
+  ASSERT_TRUE(target_writer.wait_for_readers(1, 15.0)) << svc.stderr_text();
+  const std::array<Eigen::VectorXd, 4> q_groups = {q_body.head<6>(), q_body.segment<7>(6), q_body.segment<7>(13), q_neck};
+  msg::EeTarget target;
+  target.seq(1);
+  for (int i = 0; i < math::kEeDim; ++i) target.ee()[static_cast<std::size_t>(i)] = goal_v[i];
+  const auto publish = [&] {
+    for (std::size_t g = 0; g < 4; ++g) state_writers[g]->write(joint_state(q_groups[g], realtime_ns()));
+    target.stamp_ns(realtime_ns());
+    target_writer.write(target);
+  };
+  // How far ahead the commands are: the head's yaw from the target (s at 1 rad/s) and the left
+  // hand's rise (s at 0.1 m/s); nullopt before commands of every group.
+  const auto ahead_s = [&]() -> std::optional<std::pair<double, double>> {
+    const std::lock_guard<std::mutex> lock(seen.mutex);
+    if (std::min({seen.commands[0], seen.commands[1], seen.commands[2], seen.commands[3]}) == 0) return std::nullopt;
+    Eigen::VectorXd q(20);
+    q << seen.command[0], seen.command[1], seen.command[2];
+    const Eigen::Matrix3d R = scene.X_WC(q.head<6>(), seen.command[3]).linear() * goal.X_WH.linear().transpose();
+    const double yaw_rad = std::atan2(R(1, 0), R(0, 0));
+    const double rise_m = scene.X_WL(q).translation().z() - goal.X_WL.translation().z();
+    return std::make_pair(yaw_rad / 1.0, rise_m / 0.1);
+  };
+  // Without a twist: the commands settle on the target itself.
+  ASSERT_TRUE(testing::wait_until([&] {
+    publish();
+    const auto a = ahead_s();
+    return a && std::abs(a->first) < 1e-3 && std::abs(a->second) < 1e-3;
+  }, 20.0, 0.02)) << svc.stderr_text();
+  // With a twist: ahead by at least the lead, at most the extrapolation bound.
+  target.twist_W()[14] = 1.0;  // w_H about z, rad/s
+  target.twist_W()[5] = 0.1;   // v_L along z, m/s
+  std::pair<double, double> last{0.0, 0.0};
+  ASSERT_TRUE(testing::wait_until([&] {
+    publish();
+    const auto a = ahead_s();
+    if (a) last = *a;
+    return a && a->first > 0.04 - 0.005 && a->second > 0.03 - 0.005;
+  }, 20.0, 0.02)) << "head " << last.first << " s, left hand " << last.second << " s ahead\n" << svc.stderr_text();
+  EXPECT_LT(last.first, 0.2 + 0.005);
+  EXPECT_LT(last.second, 0.2 + 0.005);
+  // A twist nobody could mean is rejected like any bad target.
+  target.twist_W()[14] = 100.0;
+  uint64_t absurd = 0;
+  dds::Reader<msg::Health> health_reader(participant, std::string(topics::kHealth), QosProfile::kSensor,
+                                         [&](const msg::Health& h, const dds::SampleMeta&) {
+                                           for (const auto& e : h.errors()) {
+                                             if (e.reason() == "absurd_twist") {
+                                               const std::lock_guard<std::mutex> lock(seen.mutex);
+                                               absurd = e.count();
+                                             }
+                                           }
+                                         });
+  ASSERT_TRUE(testing::wait_until([&] {
+    publish();
+    const std::lock_guard<std::mutex> lock(seen.mutex);
+    return absurd > 0;
+  }, 10.0, 0.02)) << svc.stderr_text();
+  peer.cmd_readers.clear();
+  EXPECT_EQ(svc.terminate(10.0), std::optional<int>(0)) << svc.stderr_text();
 }
 
 TEST(IkSvcDdsTest, ABadSceneOrKeyIsAConfigurationErrorAtStartUp) {

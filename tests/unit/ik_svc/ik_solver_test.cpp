@@ -200,6 +200,37 @@ TEST(BodySolverTest, NonFiniteInputHoldsTheClampedSeedAndReportsSaturation) {
   EXPECT_TRUE(r3.q.allFinite());
 }
 
+// The head solver with the driver's rate limits: a target far from the start (a quick look
+// left) is approached with every joint's velocity within its limit and its change per tick
+// within the acceleration limit times the tick, and it is reached in the end.
+TEST(HeadSolverTest, RateLimitsBoundEveryTicksVelocityAndItsChange) {
+  IkOptions options;
+  options.time_budget_s = kNoTimeLimit_s;
+  HeadSolver head(scene(), options);
+  const Eigen::VectorXd v_max = Eigen::VectorXd::Constant(6, 3.0);
+  const Eigen::VectorXd a_max = Eigen::VectorXd::Constant(6, 40.0);
+  head.solver().set_rate_limits(v_max, a_max);
+  const Eigen::VectorXd q_torso = scene().body_nominal().head<kTorsoDof>();
+  Eigen::VectorXd q_goal = scene().neck_nominal();
+  q_goal[5] += 1.2;  // the pan joint: a look to the side
+  q_goal[3] -= 0.3;  // and down
+  const Eigen::Isometry3d X_goal = scene().X_WC(q_torso, q_goal);
+  const double dt_s = 0.02;
+  Eigen::VectorXd q = scene().neck_nominal();
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(6);
+  IkResult r;
+  for (int tick = 0; tick < 100; ++tick) {
+    r = head.solve(X_goal, q_torso, q, q, dt_s, v);
+    const Eigen::VectorXd v_new = (r.q - q) / dt_s;
+    EXPECT_LE(v_new.cwiseAbs().maxCoeff(), 3.0 + 1e-9) << "tick " << tick;
+    EXPECT_LE((v_new - v).cwiseAbs().maxCoeff(), 40.0 * dt_s + 1e-9) << "tick " << tick;
+    v = v_new;
+    q = r.q;
+  }
+  EXPECT_FALSE(r.saturated) << "position " << r.position_error_m[0] << " m, rotation " << r.rotation_error_rad[0];
+  EXPECT_LT(v.cwiseAbs().maxCoeff(), 1e-2);  // at rest on the goal
+}
+
 TEST(IkSolverTest, AnalyticGradientMatchesFiniteDifferences) {
   const uint32_t seed = 505;
   std::mt19937 rng(seed);
