@@ -47,6 +47,15 @@ msg::JointState joint_state(const Eigen::VectorXd& q, int64_t stamp_ns) {
   return s;
 }
 
+// The three effector poses of the robot at (q_body, q_neck).
+math::EeSample fk_sample(const RobotScene& scene, const Eigen::VectorXd& q_body, const Eigen::VectorXd& q_neck) {
+  math::EeSample s;
+  s.X_WL = scene.X_WL(q_body);
+  s.X_WR = scene.X_WR(q_body);
+  s.X_WH = scene.X_WC(q_body.head<kTorsoDof>(), q_neck);
+  return s;
+}
+
 // The test's side of ik_svc's topics: a command reader per group (the latest command and the
 // count in `seen`), a joint-state writer per group and the target writer.
 struct IkPeer {
@@ -86,10 +95,7 @@ TEST(IkSvcDdsTest, TargetInJointCommandsOutAndFkStateWithMeasurementStamps) {
   Eigen::VectorXd q_goal = q_body, q_goal_neck = q_neck;
   q_goal.array() += 0.05;
   q_goal_neck.array() -= 0.05;
-  math::EeSample goal;
-  goal.X_WL = scene.X_WL(q_goal);
-  goal.X_WR = scene.X_WR(q_goal);
-  goal.X_WH = scene.X_WC(q_goal.head<kTorsoDof>(), q_goal_neck);
+  const math::EeSample goal = fk_sample(scene, q_goal, q_goal_neck);
   const math::EeVector goal_v = math::pack_ee(goal);
   {
     testing::Process svc(testing::project_binary("egomi_ik_svc"), {"--domain", domain.str()});
@@ -204,10 +210,7 @@ TEST(IkSvcDdsTest, ATargetWithATwistIsSolvedAheadByTheLead) {
   const testing::DomainLease domain;
   const Eigen::VectorXd q_body = scene.body_nominal();
   const Eigen::VectorXd q_neck = scene.neck_nominal();
-  math::EeSample goal;
-  goal.X_WL = scene.X_WL(q_body);
-  goal.X_WR = scene.X_WR(q_body);
-  goal.X_WH = scene.X_WC(q_body.head<kTorsoDof>(), q_neck);
+  const math::EeSample goal = fk_sample(scene, q_body, q_neck);
   const math::EeVector goal_v = math::pack_ee(goal);
   testing::Process svc(testing::project_binary("egomi_ik_svc"), {"--domain", domain.str()});
   IkPeer peer(domain);
