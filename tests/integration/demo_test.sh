@@ -14,11 +14,15 @@ flock 8
 shm_files() { ls /dev/shm | grep -E '^(fastrtps_|fast_datasharing|egomi-sim-)' | sort || true; }
 before=$(shm_files)
 rc=0
-out=$(EGOMI_DOMAIN_ID=231 "$root/egomi" demo --duration-s 8 2>&1) || rc=$?
+# The test's runs go to a folder of its own, so a user's build/demo/latest stays as it was.
+runs=$(mktemp -d /tmp/egomi-demo-test.XXXXXX)
+trap 'rm -rf "$runs"' EXIT
+out=$(EGOMI_DOMAIN_ID=231 EGOMI_DEMO_RUNS_DIR="$runs" "$root/egomi" demo --duration-s 8 2>&1) || rc=$?
 echo "$out" | tail -45
 report=$(sed -n 's/^report: //p' <<<"$out" | tail -n 1)
 [[ -n $report && -f $report ]] || { echo "no report.html written"; exit 1; }
 run_dir=$(dirname "$report")
+[[ "$(readlink "$runs/latest")" == "$run_dir" ]] || { echo "$runs/latest does not point at the run ($run_dir)"; exit 1; }
 grep -q '<svg' "$report" || { echo "report.html has no plots"; exit 1; }
 grep -q '"passed": true' "$run_dir/summary.json" || { echo "summary.json does not say passed (exit $rc)"; exit 1; }
 ((rc == 0)) || { echo "./egomi demo exited $rc"; exit 1; }
@@ -34,6 +38,4 @@ left=$(sed -n 's/.*"pid": \([0-9][0-9]*\).*/\1/p' "$run_dir/logs/launch.json" | 
 [[ -z $left ]] || { echo "processes left running: $left"; exit 1; }
 after=$(shm_files)
 [[ "$before" == "$after" ]] || { echo "demo left files in /dev/shm"; comm -13 <(echo "$before") <(echo "$after"); exit 1; }
-rm -rf "$run_dir"
-[[ "$(readlink "$(dirname "$run_dir")/latest")" == "$run_dir" ]] && rm -f "$(dirname "$run_dir")/latest"
 exit 0
