@@ -155,11 +155,12 @@ egomi_command install-systemd "install a host role's systemd units, user and con
 # ---- up / status -----------------------------------------------------------------------------
 # `./egomi up [--sim] [--config FILE] [--role NAME] [...] [-- JOB...]`: a role's units in the
 # foreground (egomi_launch, docs/deploy.md "Running in the foreground"); `./egomi status`: the
-# live health table (egomi_status). Both build first when run from a source tree.
+# live health table (egomi_status). `up` builds first when run from a source tree; `status`
+# and `up --help` build only when the executable is missing (egomi_tool).
 cmd_up() {
   local a
   for a in "$@"; do
-    [[ $a == --help || $a == -h ]] && { cmd_build >/dev/null; exec "$EGOMI_BIN/egomi_launch" --help; }
+    [[ $a == --help || $a == -h ]] && { local bin; bin=$(egomi_tool egomi_launch); exec "$bin" --help; }
     [[ $a == -- ]] && break
   done
   cmd_build
@@ -167,10 +168,10 @@ cmd_up() {
 }
 
 cmd_status() {
-  cmd_build >/dev/null
-  local quiet=(--log-level warn)
+  local bin quiet=(--log-level warn)
+  bin=$(egomi_tool egomi_status)
   [[ " $* " == *" --log-level"* ]] && quiet=()
-  exec "$EGOMI_BIN/egomi_status" "${quiet[@]}" "$@"
+  exec "$bin" "${quiet[@]}" "$@"
 }
 
 egomi_command up "the stack (or one host's role) in the foreground until Ctrl-C: --sim | --role NAME [--config FILE]" cmd_up
