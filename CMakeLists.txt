@@ -37,6 +37,28 @@ endforeach()
 
 add_subdirectory(deploy)
 
+# egomi_runtime: every executable of the stack (not the tests and benchmarks), what
+# `./egomi demo` and `./egomi up` build, so that a first demo does not wait for the tests.
+function(egomi_collect_executables dir out)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  set(found "")
+  foreach(t ${targets})
+    get_target_property(type ${t} TYPE)
+    if(type STREQUAL "EXECUTABLE")
+      list(APPEND found ${t})
+    endif()
+  endforeach()
+  foreach(sub ${subdirs})
+    egomi_collect_executables(${sub} sub_found)
+    list(APPEND found ${sub_found})
+  endforeach()
+  set(${out} ${found} PARENT_SCOPE)
+endfunction()
+egomi_collect_executables(${PROJECT_SOURCE_DIR} EGOMI_RUNTIME_EXECUTABLES)
+add_custom_target(egomi_runtime)
+add_dependencies(egomi_runtime ${EGOMI_RUNTIME_EXECUTABLES})
+
 if(EGOMI_BUILD_TESTS)
   enable_testing()
   include(cmake/EgomiTesting.cmake)

@@ -163,7 +163,7 @@ cmd_up() {
     [[ $a == --help || $a == -h ]] && { local bin; bin=$(egomi_tool egomi_launch); exec "$bin" --help; }
     [[ $a == -- ]] && break
   done
-  cmd_build
+  cmd_build --target egomi_runtime
   exec "$EGOMI_BIN/egomi_launch" --share "$EGOMI_SHARE" --bin-dir "$EGOMI_BIN" "$@"
 }
 
