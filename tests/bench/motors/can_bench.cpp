@@ -6,7 +6,11 @@
 //      transport loop measured in the same run (the same sends and receives, no chain logic);
 //      target <= 20 µs;
 //   3. command-to-frame latency at 250 Hz: from set_targets() to the sniffer seeing the first
-//      MIT frame that carries it, next to the bus's own one-way latency and half a period.
+//      MIT frame that carries it, next to the bus's own one-way latency and half a period;
+//   4. e-stop to damping and command loss to damping at 250 Hz, 6 motors: from set_estop(),
+//      or from the moment the last command's command_timeout_s ran out, to the chain's send
+//      stamp of the first damping frame, in ms and in the chain's control cycles (position-
+//      control frames still sent after that moment), next to half a period + bus one-way.
 #include <pthread.h>
 #include <unistd.h>
 
@@ -19,6 +23,7 @@
 #include <ctime>
 #include <mutex>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "services/can/bus_url.hpp"
@@ -401,6 +406,114 @@ LatencyResult run_latency(int samples) {
   return r;
 }
 
+// E-stop to damping and command loss to damping (the delays the functional tests count in
+// cycles, measured here in ms too): each repetition at a fresh phase against the loop.
+struct ReactionResult {
+  std::vector<double> estop_ms, estop_cycles;
+  std::vector<double> loss_ms, loss_cycles;
+};
+
+ReactionResult run_reactions(int repetitions) {
+  auto sim_motors = dm::preset_motor_list("yam");
+  const std::string url = next_bus_url();
+  auto sim = start_sim(sim_motors, url);
+  egomi::ErrorCounters errors;
+  egomi::LoopMonitor loop("bench", 250.0, 1.0);
+  motors::ChainConfig config = chain_for(sim_motors, url, 250.0, 0.003);
+  config.command_timeout_s = 0.1;  // as deployed
+  const int64_t timeout_ns = egomi::s_to_ns(config.command_timeout_s);
+  motors::MotorChain chain(config, can::open_bus(url), errors, loop, nullptr);
+  chain.start();
+  ReactionResult r;
+  if (!wait_active(chain, 5.0)) return r;
+  // Every MIT frame to motor 1 with the chain's send stamp (CLOCK_REALTIME in the datagram).
+  struct Frame {
+    int64_t sent_real_ns;
+    bool damping;
+  };
+  auto sniffer = can::open_bus(url);
+  sniffer->set_filters(std::vector<can::CanFilter>{{1, can::kStandardIdMask, false}});
+  std::mutex mutex;
+  std::vector<Frame> frames;
+  std::atomic<bool> stop{false};
+  std::thread sniff([&] {
+    can::CanFrame f;
+    while (!stop) {
+      if (sniffer->receive(&f, egomi::monotonic_ns() + 20'000'000) != can::RecvStatus::kFrame) continue;
+      if (f.id != 1 || f.len != 8 || dm::decode_special(f.payload())) continue;
+      const uint32_t kp_raw = (static_cast<uint32_t>(f.data[3] & 0xF) << 8) | f.data[4];
+      const std::lock_guard lock(mutex);
+      frames.push_back({f.stamp_ns, kp_raw == 0});
+    }
+  });
+  // The first damping frame sent after t_real_ns and the position-control frames before it.
+  const auto damped_after = [&](int64_t t_real_ns, double* ms, double* cycles) {
+    const int64_t end = egomi::monotonic_ns() + egomi::s_to_ns(1.0);
+    while (egomi::monotonic_ns() < end) {
+      {
+        const std::lock_guard lock(mutex);
+        std::size_t controlled = 0;
+        for (const auto& f : frames) {
+          if (f.sent_real_ns <= t_real_ns) continue;
+          if (!f.damping) {
+            ++controlled;
+            continue;
+          }
+          *ms = 1e-6 * static_cast<double>(f.sent_real_ns - t_real_ns);
+          *cycles = static_cast<double>(controlled);
+          return true;
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    return false;
+  };
+  const auto controlled_after = [&](int64_t t_real_ns) {
+    const std::lock_guard lock(mutex);
+    return std::any_of(frames.begin(), frames.end(), [&](const Frame& f) { return f.sent_real_ns > t_real_ns && !f.damping; });
+  };
+  motors::JointTargets t = hold_targets(sim_motors.size());
+  for (int k = 0; k < repetitions; ++k) {
+    // Tracking: a few commands at 25 Hz (the first after a release or a timeout re-arms).
+    const int64_t tracking_since = egomi::realtime_ns();
+    for (int c = 0; c < 3 || !controlled_after(tracking_since); ++c) {
+      chain.set_targets(t);
+      std::this_thread::sleep_for(std::chrono::microseconds(40000 - (k * 1237) % 4000));
+      if (c > 25) break;
+    }
+    double ms = 0, cycles = 0;
+    if (k % 2 == 0) {
+      // E-stop while tracking (the commands would stay fresh for 0.1 s).
+      chain.set_targets(t);
+      std::this_thread::sleep_for(std::chrono::microseconds(5000 + (k * 1237) % 4000));
+      const int64_t engaged_ns = egomi::realtime_ns();
+      chain.set_estop(true);
+      if (damped_after(engaged_ns, &ms, &cycles)) {
+        r.estop_ms.push_back(ms);
+        r.estop_cycles.push_back(cycles);
+      }
+      chain.set_estop(false);
+    } else {
+      // Command loss: the last command, then silence; counted from when its timeout ran out.
+      chain.set_targets(t);
+      const int64_t timeout_at_ns = egomi::realtime_ns() + timeout_ns;
+      if (damped_after(timeout_at_ns, &ms, &cycles)) {
+        r.loss_ms.push_back(ms);
+        r.loss_cycles.push_back(cycles);
+      }
+    }
+    {
+      const std::lock_guard lock(mutex);
+      frames.clear();
+    }
+  }
+  stop = true;
+  sniff.join();
+  chain.stop();
+  sim->stop();
+  return r;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -466,6 +579,22 @@ int main(int argc, char** argv) {
   report.add(BenchRow::measured("command to frame, 6 motors at 250 Hz", "latency_p99_ms", p99, "ms")
                  .against("one period + bus one-way p50", period_ms + one_way_ms)
                  .with_target("<= one period + 1 ms", p99 <= period_ms + 1.0));
+  // Each repetition alternates e-stop and command loss: 2 x 20 in a full run, 2 x 3 quick.
+  const ReactionResult reactions = run_reactions(options.quick ? 6 : 40);
+  ok = ok && !reactions.estop_ms.empty() && !reactions.loss_ms.empty();
+  for (const auto& [name, ms, cycles] :
+       {std::tuple{"e-stop to damping, 6 motors at 250 Hz", &reactions.estop_ms, &reactions.estop_cycles},
+        std::tuple{"command loss to damping, 6 motors at 250 Hz", &reactions.loss_ms, &reactions.loss_cycles}}) {
+    report.add(BenchRow::measured(name, "latency_p50_ms", percentile(*ms, 0.5), "ms")
+                   .against("half a period + bus one-way p50", period_ms / 2 + one_way_ms));
+    report.add(BenchRow::measured(name, "latency_p99_ms", percentile(*ms, 0.99), "ms")
+                   .against("one period + bus one-way p50", period_ms + one_way_ms));
+    report.add(BenchRow::measured(name, "position_control_cycles_p50", percentile(*cycles, 0.5), "cycles"));
+    const double worst = percentile(*cycles, 1.0);
+    report.add(BenchRow::measured(name, "position_control_cycles_max", worst, "cycles")
+                   .with_target("<= 1 (the cycle in flight)", worst <= 1.0));
+    report.add(BenchRow::measured(name, "repetitions", static_cast<double>(ms->size()), "count"));
+  }
   report.add(BenchRow::measured("bus one-way (userspace bus)", "latency_p50_ms", one_way_ms, "ms"));
   report.add(BenchRow::measured("8-byte classic frame at 1 Mbit/s", "frame_time_us", frame_us, "us"));
   report.print_table();

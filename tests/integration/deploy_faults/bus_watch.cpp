@@ -56,6 +56,14 @@ std::optional<int64_t> BusWatch::all_damped_after(int64_t t_mono_ns) const {
   return std::nullopt;
 }
 
+std::optional<int64_t> BusWatch::first_damped_after(int64_t t_mono_ns) const {
+  const std::lock_guard lock(mutex_);
+  for (const auto& f : frames_) {
+    if (f.receive_mono_ns > t_mono_ns && f.kp == 0.0) return f.receive_mono_ns;
+  }
+  return std::nullopt;
+}
+
 std::size_t BusWatch::controlled_after(int64_t t_mono_ns) const {
   const std::lock_guard lock(mutex_);
   std::size_t n = 0;

@@ -39,6 +39,8 @@ class BusWatch {
   // The first frame after t_mono_ns in which every motor of the chain is damped (each
   // motor's first kp = 0 frame after t), as the time of the last of them.
   std::optional<int64_t> all_damped_after(int64_t t_mono_ns) const;
+  // The first damping frame (kp = 0) to any motor of the chain after t_mono_ns.
+  std::optional<int64_t> first_damped_after(int64_t t_mono_ns) const;
   // MIT frames with kp > 0 (position control) received after t_mono_ns.
   std::size_t controlled_after(int64_t t_mono_ns) const;
   // The most position-control frames any one motor got in (from_mono_ns, to_mono_ns]: the

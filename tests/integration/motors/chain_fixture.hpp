@@ -6,11 +6,14 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -123,6 +126,30 @@ class ChainOnSim : public ::testing::Test {
   std::vector<SeenCommand> seen() {
     std::lock_guard lock(seen_mutex_);
     return seen_;
+  }
+  // The chain's send stamp (CLOCK_REALTIME) of the frame after t_real_ns by which each of the
+  // `motors` motors has had a damping frame (kp = 0): the moment the whole chain was damped;
+  // 0 if not yet.
+  int64_t all_damped_after(int64_t t_real_ns, std::size_t motors = 6) {
+    std::set<uint32_t> damped;
+    for (const auto& c : seen()) {
+      if (c.sent_real_ns <= t_real_ns || c.kp_raw != 0) continue;
+      damped.insert(c.motor_id);
+      if (damped.size() == motors) return c.sent_real_ns;
+    }
+    return 0;
+  }
+  // The most position-control frames (kp > 0) any one motor got with a send stamp in
+  // (from_real_ns, to_real_ns]: the control cycles the chain ran in that span, counted on the
+  // bus, so that a loaded machine's longer cycles do not count against the chain.
+  std::size_t cycles_controlled_between(int64_t from_real_ns, int64_t to_real_ns) {
+    std::map<uint32_t, std::size_t> per_motor;
+    for (const auto& c : seen()) {
+      if (c.sent_real_ns > from_real_ns && c.sent_real_ns <= to_real_ns && c.kp_raw != 0) ++per_motor[c.motor_id];
+    }
+    std::size_t most = 0;
+    for (const auto& [motor, n] : per_motor) most = std::max(most, n);
+    return most;
   }
 
   bool lifecycle_is(ChainLifecycle l, double timeout_s) {

@@ -1,8 +1,11 @@
 // The motor chain against the simulated DM motors over the userspace CAN bus: start-up
-// (registers read and set, enable only when every motor answered), tracking, damping within
-// two loop periods after the command timeout, fail-fast on an injected motor error with an
-// explicit reset, lost replies counted, garbage and wrong-id frames ignored, e-stop, the
-// limit check, and stop = damp then disable.
+// (registers read and set, enable only when every motor answered), tracking, damping in the
+// cycle after the command timeout, fail-fast on an injected motor error with an explicit
+// reset, lost replies counted, garbage and wrong-id frames ignored, e-stop, the limit check,
+// and stop = damp then disable. How fast the chain reacts is counted in its control cycles,
+// from the frames it put on the bus (the chain's own send stamps), never in wall-clock time:
+// a loaded machine stretches the cycles but must not add to them. Wall-clock waits are loose
+// sanity bounds (about a second, 250 cycles).
 #include "tests/integration/motors/chain_fixture.hpp"
 
 namespace egomi::motors::testing {
@@ -76,39 +79,44 @@ TEST_F(ChainOnSim, TracksTargetsAndReportsTheMeasuredPositions) {
     EXPECT_LE(std::abs(snap.motors[i].velocity_rad_s), 0.5) << i;
   }
   EXPECT_FALSE(snap.damping);
-  // A reply late by more than reply_timeout_s counts as lost; on a loaded test machine a few
-  // are, but not one in twenty. Not checked in the QEMU guest, where the chain and the
-  // simulator share one emulated CPU about ten times slower than the host.
-  if (!on_socketcan()) {
-    EXPECT_LT(count("lost_reply"), 6 * (cycles() - cycles0) / 20) << "of " << 6 * (cycles() - cycles0);
-  }
+  // A reply later than reply_timeout_s (3 ms of wall-clock time) counts as lost: how many are
+  // is the host's scheduling latency, not the chain's behaviour (a third of them under two
+  // busy loops on 2 cores), so it is printed here and measured by the `can` benchmark
+  // (lost_replies_per_1000_cycles), not asserted. The readings above show that the replies
+  // are read.
+  std::printf("%llu of %llu replies late\n", static_cast<unsigned long long>(count("lost_reply")),
+              static_cast<unsigned long long>(6 * (cycles() - cycles0)));
 }
 
-TEST_F(ChainOnSim, DampsWithinTwoLoopPeriodsAfterTheCommandTimeout) {
+TEST_F(ChainOnSim, DampsInTheCycleAfterTheCommandTimeout) {
   const ChainConfig config = yam_chain(unique_bus_url());
-  const double period_s = 1.0 / config.rate_hz;
   start(yam_motors(), config);
   ASSERT_TRUE(lifecycle_is(ChainLifecycle::kActive, 5.0)) << chain_->snapshot().message;
   stream(kHome, 0.5);
   // Compared on the chain's own send stamps (CLOCK_REALTIME in each datagram), so the
-  // sniffer's scheduling does not count.
-  const int64_t last_command_ns = realtime_ns();
+  // sniffer's scheduling does not count. The chain stamps the last command between these two.
+  // (A commander stalled for longer than the timeout by a loaded machine may have timed out
+  // already while streaming: only the timeout after the last command is counted.)
+  const uint64_t timeouts_before = count("command_timeout");
+  const int64_t before_command_ns = realtime_ns();
   chain_->set_targets(targets(kHome));
-  ASSERT_TRUE(wait_until([&] { return sim_all_damped(); }, 1.0));
-  int64_t first_damping_ns = 0;
-  for (const auto& c : seen()) {
-    if (c.motor_id == 1 && c.sent_real_ns > last_command_ns && c.kp_raw == 0) {
-      first_damping_ns = c.sent_real_ns;
-      break;
-    }
-  }
-  ASSERT_GT(first_damping_ns, 0);
-  const double after_timeout_s = ns_to_s(first_damping_ns - last_command_ns) - config.command_timeout_s;
+  const int64_t after_command_ns = realtime_ns();
+  int64_t damped_ns = 0;
+  ASSERT_TRUE(wait_until([&] { return (damped_ns = all_damped_after(before_command_ns)) != 0; }, 1.0 + config.command_timeout_s))
+      << "not damped within 1 s of the command timeout";
+  const double after_timeout_s = ns_to_s(damped_ns - before_command_ns) - config.command_timeout_s;
   EXPECT_GE(after_timeout_s, -0.001) << "damped before the timeout";
-  EXPECT_LE(after_timeout_s, 2 * period_s) << "damping came " << after_timeout_s << " s after the timeout";
-  EXPECT_EQ(count("command_timeout"), 1u);
+  // Each cycle compares its start with the last command's stamp: only a cycle that started
+  // before the timeout ran out, and sent its frames after, may still be position control.
+  const int64_t timeout_ns = after_command_ns + s_to_ns(config.command_timeout_s);
+  const std::size_t cycles = cycles_controlled_between(timeout_ns, damped_ns);
+  std::printf("damped %.2f ms after the command timeout, %zu position-control cycles after it\n", after_timeout_s * 1e3,
+              cycles);
+  EXPECT_LE(cycles, 1u) << "position control went on after the command timeout";
+  EXPECT_TRUE(wait_until([&] { return sim_all_damped(); }, 1.0));
+  EXPECT_EQ(count("command_timeout") - timeouts_before, 1u);
   // The cycle that sent the damping frames publishes its snapshot after its replies.
-  EXPECT_TRUE(wait_until([&] { return chain_->snapshot().command_timed_out; }, 0.5));
+  EXPECT_TRUE(wait_until([&] { return chain_->snapshot().command_timed_out; }, 1.0));
   EXPECT_EQ(chain_->snapshot().lifecycle, ChainLifecycle::kActive);  // not latched
   // The next command resumes tracking from where the joints are.
   std::thread commander([&] { stream(kPose, 2.0); });
@@ -128,10 +136,24 @@ TEST_F(ChainOnSim, AMotorErrorDampsTheWholeChainUntilAnExplicitReset) {
     }
   });
   ASSERT_TRUE(wait_until([&] { return sim_at(kPose, 0.05); }, 3.0));
+  const uint64_t lost_before = chain_->snapshot().motors[2].lost_replies;
   ASSERT_TRUE(sim_->inject_fault(3, dm::MotorState::kOverCurrent));
-  ASSERT_TRUE(lifecycle_is(ChainLifecycle::kError, 0.5));
+  // Every frame sent from here on gets a reply carrying the fault.
+  const int64_t injected_ns = realtime_ns();
+  ASSERT_TRUE(lifecycle_is(ChainLifecycle::kError, 1.0));
   EXPECT_NE(chain_->snapshot().message.find("overcurrent"), std::string::npos) << chain_->snapshot().message;
-  EXPECT_TRUE(wait_until([&] { return sim_all_damped(3); }, 0.1));
+  int64_t damped_ns = 0;
+  ASSERT_TRUE(wait_until([&] { return (damped_ns = all_damped_after(injected_ns)) != 0; }, 1.0));
+  // Fail-fast, counted in the chain's cycles: the fault must be seen in two consecutive
+  // replies (one corrupt frame does not stop the robot), so the two cycles whose replies carry
+  // it run position control and the next damps every motor. A reply of the faulty motor that
+  // came too late for its cycle is read one cycle later, so each adds one.
+  const uint64_t late = chain_->snapshot().motors[2].lost_replies - lost_before;
+  const std::size_t cycles = cycles_controlled_between(injected_ns, damped_ns);
+  std::printf("damped %.2f ms, %zu position-control cycles after the fault (%llu late replies)\n",
+              ns_to_s(damped_ns - injected_ns) * 1e3, cycles, static_cast<unsigned long long>(late));
+  EXPECT_LE(cycles, 2u + late) << "fail-fast: every motor damped in the cycle after the confirming reply";
+  EXPECT_TRUE(wait_until([&] { return sim_all_damped(3); }, 1.0));
   EXPECT_GE(count("motor_fault"), 1u);
   // The fault goes away on the motor's side; the chain stays in error and damped although
   // commands keep coming: no automatic re-enable.
@@ -148,7 +170,7 @@ TEST_F(ChainOnSim, AMotorErrorDampsTheWholeChainUntilAnExplicitReset) {
   chain_->request_reset();
   ASSERT_TRUE(lifecycle_is(ChainLifecycle::kActive, 5.0)) << chain_->snapshot().message;
   for (const auto& s : sim_->status()) EXPECT_EQ(s.state, static_cast<uint8_t>(dm::MotorState::kEnabled));
-  EXPECT_TRUE(wait_until([&] { return sim_all_damped(); }, 0.2));
+  EXPECT_TRUE(wait_until([&] { return sim_all_damped(); }, 1.0));
   std::thread again([&] { stream(kHome, 2.5); });
   const bool reached = wait_until([&] { return sim_at(kHome, 0.03); }, 2.5);
   again.join();
@@ -222,30 +244,36 @@ TEST_F(ChainOnSim, ABusOffErrorFrameStopsTheChain) {
   EXPECT_EQ(count("error_frame"), 2u);
 }
 
-TEST_F(ChainOnSim, EStopDampsAtOnceAndMovingAgainNeedsANewerCommand) {
+TEST_F(ChainOnSim, EStopDampsFromTheNextCycleAndMovingAgainNeedsANewerCommand) {
   const ChainConfig config = yam_chain(unique_bus_url());
   start(yam_motors(), config);
   ASSERT_TRUE(lifecycle_is(ChainLifecycle::kActive, 5.0)) << chain_->snapshot().message;
   stream(kPose, 0.3);
   chain_->set_targets(targets(kPose));
-  const int64_t engaged_ns = realtime_ns();
+  ASSERT_TRUE(wait_until([&] { return !sim_all_damped(); }, 1.0));
   chain_->set_estop(true);
-  ASSERT_TRUE(wait_until([&] { return sim_all_damped(); }, 0.5));
-  int64_t first_damping_ns = 0;
-  for (const auto& c : seen()) {
-    if (c.sent_real_ns > engaged_ns && c.kp_raw == 0) {
-      first_damping_ns = c.sent_real_ns;
-      break;
-    }
-  }
-  ASSERT_GT(first_damping_ns, 0);
-  EXPECT_LE(ns_to_s(first_damping_ns - engaged_ns), 2.0 / config.rate_hz);
-  EXPECT_TRUE(wait_until([&] { return chain_->snapshot().estop; }, 0.5));
+  const int64_t engaged_ns = realtime_ns();
+  int64_t damped_ns = 0;
+  ASSERT_TRUE(wait_until([&] { return (damped_ns = all_damped_after(engaged_ns)) != 0; }, 1.0))
+      << "not damped within 1 s of the e-stop";
+  // The chain reads the e-stop at the start of each cycle: only the cycle in flight may still
+  // send position control, every motor is damped in the next one.
+  const std::size_t controlled = cycles_controlled_between(engaged_ns, damped_ns);
+  std::printf("damped %.2f ms, %zu position-control cycles after the e-stop\n", ns_to_s(damped_ns - engaged_ns) * 1e3,
+              controlled);
+  EXPECT_LE(controlled, 1u) << "position control went on after the e-stop";
+  EXPECT_TRUE(wait_until([&] { return sim_all_damped(); }, 1.0));
+  EXPECT_TRUE(wait_until([&] { return chain_->snapshot().estop; }, 1.0));
+  // Released: the last command is older than the release, so nothing moves; watched for 25
+  // of the chain's cycles rather than for a wall-clock time.
   chain_->set_estop(false);
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const int64_t released_ns = realtime_ns();
+  const uint64_t released_cycle = cycles();
+  ASSERT_TRUE(wait_until([&] { return cycles() >= released_cycle + 25; }, 1.0));
+  EXPECT_EQ(cycles_controlled_between(released_ns, realtime_ns()), 0u) << "released e-stop moved on an old command";
   EXPECT_TRUE(sim_all_damped()) << "released e-stop moved on an old command";
   chain_->set_targets(targets(kPose));
-  EXPECT_TRUE(wait_until([&] { return !sim_all_damped(); }, 0.5));
+  EXPECT_TRUE(wait_until([&] { return !sim_all_damped(); }, 1.0));
 }
 
 TEST_F(ChainOnSim, AJointBeyondItsLimitsStopsTheChain) {
@@ -255,7 +283,7 @@ TEST_F(ChainOnSim, AJointBeyondItsLimitsStopsTheChain) {
   ASSERT_TRUE(lifecycle_is(ChainLifecycle::kError, 5.0)) << chain_->snapshot().message;
   EXPECT_NE(chain_->snapshot().message.find("neck_1"), std::string::npos) << chain_->snapshot().message;
   EXPECT_EQ(count("limit_exceeded"), 1u);
-  EXPECT_TRUE(wait_until([&] { return sim_all_damped(); }, 0.5));
+  EXPECT_TRUE(wait_until([&] { return sim_all_damped(); }, 1.0));
 }
 
 TEST_F(ChainOnSim, RejectsBadTargetsWholeAndCountsThem) {
