@@ -84,7 +84,7 @@ bool GripperDriver::step() {
   }
   // A stop not yet written goes out as soon as the device allows another request.
   const bool stop_due = estop && phase_ == Phase::kRunning && written_ && written_->rGTO &&
-                        now >= last_request_ns_ + s_to_ns(options_.min_request_interval_s);
+                        now >= reading_.last_request_end_ns + s_to_ns(options_.min_request_interval_s);
   if (now < next_due_ns_ && !stop_due) return false;
   if (phase_ == Phase::kClosed) return try_open();
   bool reactivate = false;
@@ -102,15 +102,21 @@ bool GripperDriver::step() {
     errors_.count("reactivation");
     start_activation();
   }
-  if (last_request_ns_ != 0) {
-    const int64_t gap = now - last_request_ns_;
+  if (reading_.last_request_start_ns != 0) {
+    const int64_t gap = now - reading_.last_request_start_ns;
     if (reading_.min_request_gap_ns == 0 || gap < reading_.min_request_gap_ns) reading_.min_request_gap_ns = gap;
   }
-  last_request_ns_ = now;
+  reading_.last_request_start_ns = now;
   const double period_s = std::max(1.0 / options_.poll_rate_hz, options_.min_request_interval_s);
   next_due_ns_ = now + s_to_ns(period_s);
   ++reading_.transactions;
-  return transact(phase_);
+  const bool changed = transact(phase_);
+  // The device's spacing runs from the end of this exchange (stamped once it has completed,
+  // so a preemption before or during the write can only lengthen the gap) to the start of
+  // the next request; transact() may have pushed next_due_ns_ further (reopen backoff).
+  reading_.last_request_end_ns = monotonic_ns();
+  next_due_ns_ = std::max(next_due_ns_, reading_.last_request_end_ns + s_to_ns(options_.min_request_interval_s));
+  return changed;
 }
 
 bool GripperDriver::write_command(const CommandRegisters& command) {

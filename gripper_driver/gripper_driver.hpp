@@ -1,7 +1,8 @@
 // The 2F-85 driver logic over one RtuMaster: connection with backoff, the activation
 // sequence of the manual, optional calibration, and the cycle that writes commands and
-// polls status. It does one bus transaction per step() and never starts two requests less
-// than min_request_interval_s apart (the device allows at most 200 Hz).
+// polls status. It does one bus transaction per step(), started every 1 / poll_rate_hz, and
+// never starts a request less than min_request_interval_s after the previous exchange
+// completed (the device's minimum spacing, at most 200 Hz).
 //
 // Lifecycle (ros2_control): UNCONFIGURED before the device first opens; CONFIGURED once the
 // port is open; INACTIVE while activating, or when the gripper is found not activated and
@@ -17,7 +18,7 @@
 // Bus errors (timeouts, bad CRC, wrong slave, ...) are counted by reason in `errors`.
 //
 // E-stop (set_estop): the fingers are stopped where they are (rGTO = 0, written as soon as the
-// device allows: min_request_interval_s after the previous request, not at the next poll),
+// device allows: min_request_interval_s after the previous exchange ended, not at the next poll),
 // commands are dropped while it is engaged, and after its release nothing moves until a new
 // command arrives. A Robotiq gripper has no damping mode; stopping keeps a grasped object.
 //
@@ -70,6 +71,8 @@ struct GripperReading {
   uint64_t transactions = 0;
   uint64_t status_reads = 0;
   int64_t min_request_gap_ns = 0;  // shortest start-to-start gap between two requests so far
+  int64_t last_request_start_ns = 0;  // CLOCK_MONOTONIC: when the last request was begun
+  int64_t last_request_end_ns = 0;    // and when its exchange completed (reply, error, timeout)
 };
 
 class GripperDriver {
@@ -108,7 +111,6 @@ class GripperDriver {
   GripperReading reading_;
   Phase phase_ = Phase::kClosed;
   int64_t next_due_ns_ = 0;
-  int64_t last_request_ns_ = 0;
   int64_t last_reply_ns_ = 0;
   int64_t phase_start_ns_ = 0;
   double backoff_s_ = 0.0;

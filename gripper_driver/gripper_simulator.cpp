@@ -158,6 +158,8 @@ void GripperSimulator::serve() {
       }
       handle(r.request, r.length, frame.mono_ns);
       const std::lock_guard lock(mutex_);
+      if (index < frames_.size()) frames_[index].reply_mono_ns = reply_mono_ns_;
+      reply_mono_ns_ = 0;
       if (index < frames_.size() && r.request.write_address == kCommandAddress &&
           r.request.write_values.size() == kRegisterCount) {
         frames_[index].command = model_.command();
@@ -223,6 +225,7 @@ void GripperSimulator::write_reply(Bytes reply, std::size_t request_length, int6
   const std::lock_guard lock(mutex_);
   const int fd = pty_.master_fd();
   if (fd < 0) return;
+  reply_mono_ns_ = monotonic_ns();  // before the write: the driver cannot have the reply earlier
   std::size_t off = 0;
   while (off < reply.size()) {
     const ssize_t n = ::write(fd, reply.data() + off, reply.size() - off);

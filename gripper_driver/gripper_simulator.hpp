@@ -45,6 +45,7 @@ struct SimulatorOptions {
 struct ReceivedFrame {
   int64_t mono_ns = 0;            // when the frame was complete
   int64_t real_ns = 0;
+  int64_t reply_mono_ns = 0;      // taken just before the reply was written (0: no reply)
   Bytes bytes;
   bool crc_ok = true;
   std::optional<CommandRegisters> command;  // set for writes to 0x03E8 that were applied
@@ -97,6 +98,7 @@ class GripperSimulator {
   GripperModel model_;
   PtyPair pty_;
   std::vector<ReceivedFrame> frames_;
+  int64_t reply_mono_ns_ = 0;     // of the request being handled, set by write_reply()
   SimulatorCounters counters_;
   std::mt19937 rng_;
   std::atomic<int> corrupt_next_{0};

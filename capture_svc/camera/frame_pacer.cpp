@@ -2,16 +2,21 @@
 #include "capture_svc/camera/frame_pacer.hpp"
 
 #include <cmath>
+#include <utility>
 
 #include "services/core/clock.hpp"
 
 namespace egomi::camera {
 
-FramePacer::FramePacer(double fps)
-    : fps_(fps), period_ns_(static_cast<int64_t>(std::llround(1e9 / fps))) {}
+PacerClock PacerClock::monotonic() {
+  return {[] { return monotonic_ns(); }, [](int64_t t_ns) { sleep_until_monotonic_ns(t_ns); }};
+}
+
+FramePacer::FramePacer(double fps, PacerClock clock)
+    : fps_(fps), period_ns_(static_cast<int64_t>(std::llround(1e9 / fps))), clock_(std::move(clock)) {}
 
 int64_t FramePacer::wait() {
-  const int64_t now_ns = monotonic_ns();
+  const int64_t now_ns = clock_.now_ns();
   if (!started_) {
     started_ = true;
     start_ns_ = now_ns;
@@ -26,7 +31,7 @@ int64_t FramePacer::wait() {
     index_ = 0;
     return now_ns;
   }
-  if (due_ns > now_ns) sleep_until_monotonic_ns(due_ns);
+  if (due_ns > now_ns) clock_.sleep_until_ns(due_ns);
   return due_ns;
 }
 

@@ -9,12 +9,21 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 
 namespace egomi::camera {
 
+// The pacer's time: CLOCK_MONOTONIC and a real sleep by default; tests step a clock of their
+// own (sleep_until then moves it to the due time).
+struct PacerClock {
+  std::function<int64_t()> now_ns;
+  std::function<void(int64_t)> sleep_until_ns;
+  static PacerClock monotonic();
+};
+
 class FramePacer {
  public:
-  explicit FramePacer(double fps);
+  explicit FramePacer(double fps, PacerClock clock = PacerClock::monotonic());
 
   // Sleeps until the next due time; returns it (CLOCK_MONOTONIC ns).
   int64_t wait();
@@ -28,6 +37,7 @@ class FramePacer {
  private:
   double fps_;
   int64_t period_ns_;
+  PacerClock clock_;
   bool started_ = false;
   int64_t start_ns_ = 0;
   int64_t index_ = 0;

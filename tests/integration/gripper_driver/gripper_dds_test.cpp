@@ -1,9 +1,11 @@
 // The gripper_driver service as a real process over real DDS, on the simulated 2F-85 that
 // this test hosts on a pty: a command on gripper/left/command moves the simulated fingers
 // and comes back on gripper/left/state; a NaN closure is rejected and counted on health; a
-// major fault holds ERROR until `egomi_gripper_reset`; an e-stop stops the fingers within
-// 10 ms and drops commands until its release; drive-by-wire commands from the trigger tool
-// at 60 Hz reach the gripper within one bus cycle.
+// major fault holds ERROR until `egomi_gripper_reset`; an e-stop stops the fingers with the
+// next bus request and drops commands until its release; drive-by-wire commands from the
+// trigger tool at 60 Hz reach the gripper within a bus cycle or two. Promptness is counted in
+// the Modbus requests the simulator receives, never in milliseconds of this host's time; only
+// loose sanity bounds (a second) are wall-clock.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <poll.h>
@@ -14,6 +16,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <optional>
 #include <limits>
 #include <mutex>
 #include <vector>
@@ -165,43 +169,73 @@ TEST_F(GripperDds, MajorFaultHoldsErrorUntilGripperReset) {
   EXPECT_EQ(sim_->status().gFLT, 0);
 }
 
-TEST_F(GripperDds, AnEStopStopsTheFingersWithin10msAndDropsCommandsUntilReleased) {
+// Requests the simulator received from `from_real_ns` on, up to and including the first one
+// `is_target` accepts; nullopt if none did.
+std::optional<std::size_t> requests_until(const std::vector<gripper::ReceivedFrame>& frames, int64_t from_real_ns,
+                                          const std::function<bool(const gripper::ReceivedFrame&)>& is_target) {
+  std::size_t n = 0;
+  for (const auto& f : frames) {
+    if (f.real_ns < from_real_ns) continue;
+    ++n;
+    if (is_target(f)) return n;
+  }
+  return std::nullopt;
+}
+
+TEST_F(GripperDds, AnEStopStopsTheFingersAtTheNextRequestAndDropsCommandsUntilReleased) {
   ASSERT_TRUE(active()) << driver_->stderr_text();
   dds::Writer<msg::EStop> estop(participant_, std::string(dds::topics::kEStop), dds::QosProfile::kLatched);
   ASSERT_TRUE(estop.wait_for_readers(1, 10.0));
   ASSERT_TRUE(command_writer_->wait_for_readers(1, 10.0));
   send(1.0F);
   ASSERT_TRUE(wait_until([&] { return sim_->command().rGTO && sim_->command().rPR == 228; }, 5.0));
-  const auto engage = [&](bool engaged) {
+  const auto engage = [&](bool engaged, int64_t stamp_ns) {
     msg::EStop e;
-    e.stamp_ns(realtime_ns());
+    e.stamp_ns(stamp_ns);
     e.engaged(engaged);
     e.source("gripper_test");
     e.reason("test");
     return estop.write(e);
   };
-  const int64_t sent_ns = monotonic_ns();
-  ASSERT_TRUE(engage(true));
-  ASSERT_TRUE(wait_until([&] { return !sim_->command().rGTO; }, 1.0, 0.0002)) << "the fingers were never stopped";
-  const double stop_ms = ns_to_s(monotonic_ns() - sent_ns) * 1e3;
-  std::printf("stop (rGTO = 0) at the gripper %.2f ms after the e-stop\n", stop_ms);
-  // The device takes a request every 5 ms at most (min_request_interval_s): the stop waits for
-  // the end of that spacing, then one ~3 ms exchange at 115200 baud (docs/gripper_driver.md).
-  EXPECT_LE(stop_ms, 15.0);
+  const int64_t engaged_real_ns = realtime_ns();
+  ASSERT_TRUE(engage(true, engaged_real_ns));
+  // Loose sanity bound only: the check is the count of requests below.
+  const auto is_stop = [](const gripper::ReceivedFrame& f) { return f.command && !f.command->rGTO; };
+  std::optional<std::size_t> stop_request;
+  ASSERT_TRUE(wait_until([&] {
+    stop_request = requests_until(sim_->frames(), engaged_real_ns, is_stop);
+    return stop_request.has_value();
+  }, 1.0, 0.0002)) << "the fingers were never stopped";
+  EXPECT_FALSE(sim_->command().rGTO);
+  std::printf("stop (rGTO = 0) was request %zu at the gripper after the e-stop\n", *stop_request);
+  // The stop does not wait for a poll: it is the driver's next request once it holds the
+  // e-stop (min_request_interval_s after the previous exchange), so at most the one request
+  // already under way when the e-stop was published comes before it; one more is allowed for
+  // the e-stop's delivery over DDS.
+  EXPECT_LE(*stop_request, 3U);
   EXPECT_EQ(sim_->command().rPR, 228) << "stopped where it was, not re-targeted";
   // Commands while engaged are dropped and counted; nothing moves after the release either.
   send(0.0F);
   ASSERT_TRUE(wait_until([&] { return health_count("command_during_estop") >= 1; }, 5.0));
-  ASSERT_TRUE(engage(false));
-  const int64_t released_ns = monotonic_ns();
-  ASSERT_TRUE(wait_until([&] { return monotonic_ns() - released_ns > s_to_ns(0.3); }, 1.0));
-  EXPECT_FALSE(sim_->command().rGTO) << "a command from before the release was replayed";
+  const int64_t released_real_ns = realtime_ns();
+  ASSERT_TRUE(engage(false, released_real_ns));
+  // Thirty bus cycles after the release (0.24 s at 125 Hz), none of them a command.
+  const auto requests_since_release = [&] {
+    const auto frames = sim_->frames();
+    return std::count_if(frames.begin(), frames.end(),
+                         [&](const gripper::ReceivedFrame& f) { return f.real_ns >= released_real_ns; });
+  };
+  ASSERT_TRUE(wait_until([&] { return requests_since_release() >= 30; }, 5.0));
+  const auto written_after_release =
+      requests_until(sim_->frames(), released_real_ns, [](const gripper::ReceivedFrame& f) { return f.command.has_value(); });
+  EXPECT_FALSE(written_after_release.has_value()) << "a command from before the release was replayed";
+  EXPECT_FALSE(sim_->command().rGTO);
   send(0.0F);
   ASSERT_TRUE(wait_until([&] { return sim_->command().rGTO && sim_->command().rPR == 3; }, 5.0))
       << "a new command after the release was not applied";
 }
 
-TEST_F(GripperDds, DriveByWireCommandsAtSixtyHertzReachTheGripperWithinOneBusCycle) {
+TEST_F(GripperDds, DriveByWireCommandsAtSixtyHertzReachTheGripperWithinABusCycleOrTwo) {
   ASSERT_TRUE(active()) << driver_->stderr_text();
   sim_->set_object_raw(std::nullopt);
   std::mutex m;
@@ -222,33 +256,54 @@ TEST_F(GripperDds, DriveByWireCommandsAtSixtyHertzReachTheGripperWithinOneBusCyc
   const std::lock_guard lock(m);
   ASSERT_GE(commands.size(), 150U) << "fewer than 50 Hz of commands over 3 s";
   const gripper::Calibration cal;
-  std::vector<double> lags_ms;
-  int missed = 0;
+  // For each new target: the requests the gripper received from the command's stamp up to
+  // and including the FC23 that carries it (1: the very next request).
+  std::vector<std::size_t> requests;
+  std::vector<double> lags_ms;  // printed, not asserted: this host's speed
+  int superseded = 0;
   uint8_t previous = 255;
   // The first commands may race the driver's discovery of the trigger's writer.
   for (std::size_t i = 10; i + 1 < commands.size(); ++i) {
     const uint8_t raw = cal.position_raw(commands[i].second);
     if (raw == previous) continue;
     previous = raw;
-    const auto hit = std::find_if(frames.begin(), frames.end(), [&](const gripper::ReceivedFrame& f) {
-      return f.command && f.command->rPR == raw && f.real_ns >= commands[i].first;
-    });
-    if (hit == frames.end() || hit->real_ns > commands[i + 1].first + 20'000'000) {
-      ++missed;
+    const auto carries = [&](const gripper::ReceivedFrame& f) { return f.command && f.command->rPR == raw; };
+    const auto n = requests_until(frames, commands[i].first, carries);
+    // Superseded: the next command's target reached the gripper first (or this one never did).
+    const uint8_t next_raw = cal.position_raw(commands[i + 1].second);
+    const auto next = next_raw == raw ? std::nullopt
+                                      : requests_until(frames, commands[i].first, [&](const gripper::ReceivedFrame& f) {
+                                          return f.command && f.command->rPR == next_raw;
+                                        });
+    if (!n || (next && *next < *n)) {
+      ++superseded;
       continue;
     }
+    requests.push_back(*n);
+    const auto hit = std::find_if(frames.begin(), frames.end(), [&](const gripper::ReceivedFrame& f) {
+      return f.real_ns >= commands[i].first && carries(f);
+    });
     lags_ms.push_back(1e-6 * static_cast<double>(hit->real_ns - commands[i].first));
   }
-  ASSERT_GT(lags_ms.size(), 100U);
+  ASSERT_GT(requests.size(), 100U);
+  std::sort(requests.begin(), requests.end());
   std::sort(lags_ms.begin(), lags_ms.end());
-  const double median = lags_ms[lags_ms.size() / 2];
-  const double p95 = lags_ms[lags_ms.size() * 95 / 100];
-  // One bus cycle is 8 ms (125 Hz) plus the FC23 exchange (about 2.4 ms at 115200 baud).
-  EXPECT_LE(median, 10.5) << "median lag " << median << " ms";
-  EXPECT_LE(p95, 15.0) << "p95 lag " << p95 << " ms";
-  EXPECT_LE(missed, static_cast<int>(lags_ms.size() / 50)) << missed << " commands never reached the gripper";
-  std::printf("drive-by-wire: %zu commands, lag median %.2f ms p95 %.2f ms max %.2f ms, %d superseded\n",
-              commands.size(), median, p95, lags_ms.back(), missed);
+  const std::size_t median = requests[requests.size() / 2];
+  const std::size_t p95 = requests[requests.size() * 95 / 100];
+  // A command is written by the next bus cycle after the driver receives it: the request
+  // under way when it arrives, then its own FC23. The p95 allows one cycle more for DDS.
+  EXPECT_LE(median, 2U) << "median: the command went out with request " << median;
+  EXPECT_LE(p95, 3U) << "p95: the command went out with request " << p95;
+  // Superseded is right when two commands reach the driver within one cycle (it writes the
+  // newest), which a loaded host's DDS delivery makes happen now and then; a driver that loses
+  // commands supersedes far more (writing every third cycle only: about 30 %; seen under two
+  // busy loops: up to 9 %).
+  EXPECT_LE(superseded, static_cast<int>(requests.size() / 5)) << superseded << " commands never reached the gripper";
+  EXPECT_LT(lags_ms.back(), 1000.0) << "sanity bound: a command took a second to reach the gripper";
+  std::printf("drive-by-wire: %zu commands, at the gripper with request median %zu p95 %zu max %zu; "
+              "lag median %.2f ms p95 %.2f ms max %.2f ms; %d superseded\n",
+              commands.size(), median, p95, requests.back(), lags_ms[lags_ms.size() / 2],
+              lags_ms[lags_ms.size() * 95 / 100], lags_ms.back(), superseded);
 }
 
 // `./egomi gripper-sim` as a process: it announces its device, which answers the manual's

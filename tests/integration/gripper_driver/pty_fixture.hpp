@@ -55,6 +55,12 @@ class PtyFixture : public ::testing::Test {
   void step_for(double duration_s) {
     step_until([](const GripperReading&) { return false; }, duration_s);
   }
+  // Steps the driver through n more bus transactions (cycles, not time); false if that
+  // takes longer than timeout_s (a sanity bound: a loaded host only makes cycles late).
+  bool step_cycles(uint64_t n, double timeout_s = 5.0) {
+    const uint64_t target = driver_->reading().transactions + n;
+    return step_until([target](const GripperReading& r) { return r.transactions >= target; }, timeout_s);
+  }
   bool activate() {
     return step_until([](const GripperReading& r) { return r.state == msg::LIFECYCLE_ACTIVE; }, 5.0);
   }

@@ -1,5 +1,5 @@
 // CameraGrabber: frames reach the callback on the grab thread with seq +1, stamps that
-// increase and are close to capture time on both clocks; open failures and a lost device
+// increase and are taken at capture on both clocks, frames paced no faster than the rate; open failures and a lost device
 // are retried with backoff; exceptions from the source or the callback are counted and never
 // leave the thread; refused frames are counted as dropped; a finite source ends.
 #include <gtest/gtest.h>
@@ -69,31 +69,30 @@ TEST(CameraGrabber, StampsAreMonotonicAndCloseToCaptureTime) {
   grabber.stop();
   EXPECT_EQ(grabber.state(), CameraGrabber::State::kStopped);
   const std::lock_guard lock(m);
-  std::vector<int64_t> capture_to_callback_ns;
   for (std::size_t i = 0; i < seen.size(); ++i) {
     const Seen& s = seen[i];
     EXPECT_EQ(s.seq, i);
     EXPECT_GE(s.stamp_real_ns, start_real_ns);
-    // Stamped at capture, before rendering: earlier than the callback, and close to it (the
-    // bound is loose for a loaded CI machine; the median below is the real check).
+    // Stamped at capture, before rendering: no later than the callback, and this capture's
+    // own time, taken after the previous frame was handed over (never a stale stamp). Each
+    // is an order of events, so a loaded machine cannot break it; the 1 s is a sanity bound.
     EXPECT_LE(s.stamp_mono_ns, s.callback_mono_ns);
-    EXPECT_LT(s.callback_mono_ns - s.stamp_mono_ns, 250'000'000);
+    EXPECT_LT(s.callback_mono_ns - s.stamp_mono_ns, 1'000'000'000);
     EXPECT_LE(s.stamp_real_ns, s.callback_real_ns);
-    EXPECT_LT(s.callback_real_ns - s.stamp_real_ns, 250'000'000);
-    capture_to_callback_ns.push_back(s.callback_mono_ns - s.stamp_mono_ns);
+    EXPECT_LT(s.callback_real_ns - s.stamp_real_ns, 1'000'000'000);
     if (i > 0) {
+      EXPECT_GT(s.stamp_mono_ns, seen[i - 1].callback_mono_ns) << "frame " << i;
       EXPECT_GT(s.stamp_mono_ns, seen[i - 1].stamp_mono_ns);
       EXPECT_GT(s.stamp_real_ns, seen[i - 1].stamp_real_ns);
     }
   }
-  std::nth_element(capture_to_callback_ns.begin(), capture_to_callback_ns.begin() + capture_to_callback_ns.size() / 2,
-                   capture_to_callback_ns.end());
-  EXPECT_LT(capture_to_callback_ns[capture_to_callback_ns.size() / 2], 20'000'000);
-  // Paced at 50 fps: 20 ms apart on average (a late frame restarts the schedule, never bursts).
-  const double mean_period_ms =
-      static_cast<double>(seen.back().stamp_mono_ns - seen.front().stamp_mono_ns) * 1e-6 / static_cast<double>(seen.size() - 1);
-  EXPECT_GE(mean_period_ms, 19.9);
-  EXPECT_LT(mean_period_ms, 30.0);
+  // Paced at 50 fps: frames cannot come faster than one per 20 ms (the pacer's exact schedule,
+  // its catch-up and its restart after a stall are checked on a stepped clock in
+  // frame_pacer_test.cpp); a late machine only makes them slower, so the upper bound is a
+  // sanity bound in seconds.
+  const double span_s = ns_to_s(seen.back().stamp_mono_ns - seen.front().stamp_mono_ns);
+  EXPECT_GE(span_s, 0.0199 * static_cast<double>(seen.size() - 1));
+  EXPECT_LT(span_s, 5.0);
   const GrabberStats st = grabber.stats();
   EXPECT_EQ(st.frames, seen.size());
   EXPECT_EQ(st.dropped, 0U);

@@ -160,9 +160,12 @@ TEST(SimulatedCamera, GrabsArePacedAtTheConfiguredRate) {
   ASSERT_EQ(CameraGrabber::capture(cam, 0, f), GrabStatus::kFrame);
   const int64_t t0 = f.stamp_mono_ns;
   for (uint32_t i = 1; i <= 10; ++i) ASSERT_EQ(CameraGrabber::capture(cam, i, f), GrabStatus::kFrame);
+  // Ten periods of 20 ms at least: the pacer never lets frames come faster (its schedule
+  // itself is checked on a stepped clock in frame_pacer_test.cpp). A loaded machine only
+  // makes them later, so the upper bound is a sanity bound in seconds.
   const double elapsed_s = static_cast<double>(f.stamp_mono_ns - t0) * 1e-9;
   EXPECT_GE(elapsed_s, 0.195);
-  EXPECT_LT(elapsed_s, 0.6);
+  EXPECT_LT(elapsed_s, 5.0);
 }
 
 }  // namespace
