@@ -10,14 +10,15 @@ add_library(egomi_ik STATIC
   head_solver.cpp
   target_guard.cpp
   measured_state.cpp
-  joint_jump_guard.cpp)
+  joint_jump_guard.cpp
+  neck_rate_limits.cpp)
 target_include_directories(egomi_ik PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(egomi_ik PUBLIC egomi_math egomi_config egomi_core PkgConfig::IK_URDFDOM
+target_link_libraries(egomi_ik PUBLIC egomi_math egomi_config egomi_core egomi_motors PkgConfig::IK_URDFDOM
   PRIVATE PkgConfig::IK_NLOPT)
 egomi_warnings(egomi_ik)
 
 add_executable(egomi_ik_svc main.cpp ik_service.cpp)
-target_link_libraries(egomi_ik_svc PRIVATE egomi_ik egomi_dds egomi_motors)
+target_link_libraries(egomi_ik_svc PRIVATE egomi_ik egomi_dds)
 egomi_warnings(egomi_ik_svc)
 
 # The robot description travels with the executables (share/egomi/robot/).

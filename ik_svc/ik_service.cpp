@@ -9,11 +9,11 @@
 #include "ik_svc/body_solver.hpp"
 #include "ik_svc/head_solver.hpp"
 #include "ik_svc/joint_jump_guard.hpp"
+#include "ik_svc/neck_rate_limits.hpp"
 #include "services/config/config_file.hpp"
 #include "services/core/clock.hpp"
 #include "services/core/share_dir.hpp"
 #include "services/dds/topics.hpp"
-#include "services/motors/chain_config.hpp"
 
 namespace egomi::ik {
 namespace {
@@ -79,22 +79,14 @@ void IkService::read_neck_rate_limits(const config::Section& head) {
                chain_name);
   try {
     const config::ConfigFile driver = config::ConfigFile::load(path);
-    const motors::ChainConfig chain =
-        motors::read_chain_config(driver.section(section_name).child("chains").child(chain_name), chain_name);
-    const std::vector<std::string>& names = scene_->joint_names("neck");
-    neck_velocity_rad_s_.resize(kNeckDof);
-    neck_acceleration_rad_s2_.resize(kNeckDof);
-    for (int i = 0; i < kNeckDof; ++i) {
-      const auto it = std::find_if(chain.motors.begin(), chain.motors.end(),
-                                   [&](const motors::MotorConfig& m) { return m.joint == names[static_cast<std::size_t>(i)]; });
-      if (it == chain.motors.end()) {
-        head.fail("driver_config", path + ": chain '" + chain_name + "' has no joint " + names[static_cast<std::size_t>(i)]);
-      }
-      neck_velocity_rad_s_[i] = it->max_velocity_rad_s;
-      neck_acceleration_rad_s2_[i] = it->max_acceleration_rad_s2;
-    }
+    const NeckRateLimits limits = neck_rate_limits(
+        *scene_, motors::read_chain_config(driver.section(section_name).child("chains").child(chain_name), chain_name));
+    neck_velocity_rad_s_ = limits.velocity_rad_s;
+    neck_acceleration_rad_s2_ = limits.acceleration_rad_s2;
   } catch (const config::ConfigError& e) {
     head.fail("driver_config", e.what());
+  } catch (const std::invalid_argument& e) {
+    head.fail("driver_config", path + ": " + e.what());
   }
 }
 

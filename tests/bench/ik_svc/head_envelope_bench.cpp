@@ -21,6 +21,7 @@
 
 #include "ik_svc/head_solver.hpp"
 #include "ik_svc/joint_jump_guard.hpp"
+#include "ik_svc/neck_rate_limits.hpp"
 #include "ik_svc/robot_scene.hpp"
 #include "services/config/config_file.hpp"
 #include "services/math/se3.hpp"
@@ -67,26 +68,10 @@ IkOptions service_head_options() {
   return o;
 }
 
-// The neck's velocity and acceleration limits from the neck driver's chain, as ik_svc reads
-// them (IkService::read_neck_rate_limits), in the scene's neck joint order.
-void read_neck_rate_limits(const RobotScene& scene, const std::filesystem::path& path,
-                           Eigen::VectorXd& velocity_rad_s, Eigen::VectorXd& acceleration_rad_s2) {
+// The neck's rate limits from the neck driver's shipped chain, as ik_svc reads them.
+NeckRateLimits shipped_neck_rate_limits(const RobotScene& scene, const std::filesystem::path& path) {
   const config::ConfigFile file = config::ConfigFile::load(path);
-  const motors::ChainConfig chain =
-      motors::read_chain_config(file.section("neck_driver").child("chains").child("neck"), "neck");
-  const std::vector<std::string>& names = scene.joint_names("neck");
-  velocity_rad_s.resize(kNeckDof);
-  acceleration_rad_s2.resize(kNeckDof);
-  for (int i = 0; i < kNeckDof; ++i) {
-    const auto it = std::find_if(chain.motors.begin(), chain.motors.end(), [&](const motors::MotorConfig& m) {
-      return m.joint == names[static_cast<std::size_t>(i)];
-    });
-    if (it == chain.motors.end()) {
-      throw std::runtime_error(path.string() + ": the neck chain has no joint " + names[static_cast<std::size_t>(i)]);
-    }
-    velocity_rad_s[i] = it->max_velocity_rad_s;
-    acceleration_rad_s2[i] = it->max_acceleration_rad_s2;
-  }
+  return neck_rate_limits(scene, motors::read_chain_config(file.section("neck_driver").child("chains").child("neck"), "neck"));
 }
 
 std::string read_text(const std::filesystem::path& path) {
@@ -497,10 +482,9 @@ void add_head_envelope_rows(bench::BenchReport& report, bool quick) {
 
   // The new design, configured as ik_svc's head thread.
   HeadSolver new_solver(scene, service_head_options(), kServiceHeadWPosition, kServiceHeadWRotation);
-  Eigen::VectorXd velocity_rad_s, acceleration_rad_s2;
-  read_neck_rate_limits(scene, std::filesystem::path(EGOMI_SOURCE_DIR) / "deploy/config/neck_driver.yaml",
-                        velocity_rad_s, acceleration_rad_s2);
-  new_solver.solver().set_rate_limits(velocity_rad_s, acceleration_rad_s2);
+  const NeckRateLimits limits =
+      shipped_neck_rate_limits(scene, std::filesystem::path(EGOMI_SOURCE_DIR) / "deploy/config/neck_driver.yaml");
+  new_solver.solver().set_rate_limits(limits.velocity_rad_s, limits.acceleration_rad_s2);
   const HeadDesign new_design{"new head design", &scene, &new_solver, scene.neck_nominal(),
                               scene.X_WC(q_torso, scene.neck_nominal()), true};
 
