@@ -17,8 +17,12 @@ namespace egomi::ik {
 class HeadSolver {
  public:
   /// The scene must outlive the solver.
-  HeadSolver(const RobotScene& scene, const IkOptions& options, double w_position = 20.0,
-             double w_rotation = 40.0);
+  // Rotation first: where the camera looks matters more than where it is (docs/ik_svc.md).
+  static constexpr double kDefaultWPosition = 20.0;
+  static constexpr double kDefaultWRotation = 40.0;
+
+  HeadSolver(const RobotScene& scene, const IkOptions& options, double w_position = kDefaultWPosition,
+             double w_rotation = kDefaultWRotation);
 
   /// X_WC*: target camera pose in W; q_torso (6); q_seed, q_prev (6); dt_s and v_prev_rad_s
   /// (6, or empty) as IkSolver.

@@ -109,8 +109,8 @@ void IkService::configure(const config::Section& section) {
   body_ = read_solver(section.optional_child("body"), body_defaults);
   const config::Section head = section.optional_child("head");
   SolverConfig head_defaults;
-  head_defaults.w_position = 20.0;  // rotation first: where the camera looks matters most
-  head_defaults.w_rotation = 40.0;
+  head_defaults.w_position = HeadSolver::kDefaultWPosition;
+  head_defaults.w_rotation = HeadSolver::kDefaultWRotation;
   head_defaults.options.time_budget_s = 0.2 / rate_hz_;
   head_defaults.lead_s = kDefaultHeadLead_s;
   head_ = read_solver(head, head_defaults);

@@ -41,10 +41,8 @@ constexpr double kRate_hz = kHeadTrajectoryRate_hz;  // the service's rate
 constexpr double kRotationLength_m = 0.1;
 // A joint closer than this to a bound of its tick is "at the bound" (diagnostics).
 constexpr double kAtBound_rad = 1e-7;
-// ik_svc's defaults: joint_jump_rad, and the head section of ik_service.cpp's configure().
+// ik_svc's default joint_jump_rad (the head weights are HeadSolver's defaults).
 constexpr double kJointJump_rad = 0.3;
-constexpr double kServiceHeadWPosition = 20.0;
-constexpr double kServiceHeadWRotation = 40.0;
 // The old head design (before issue 15): its mount X_FC and weights.
 constexpr const char* kOldCameraMount = "X_FC: {xyz: [0.0, 0.0, 0.03], rpy: [0.0, -1.5707963267948966, 0.0]}";
 constexpr double kOldWPosition = 50.0;
@@ -481,7 +479,7 @@ void add_head_envelope_rows(bench::BenchReport& report, bool quick) {
   const Eigen::VectorXd q_torso = scene.body_nominal().head<kTorsoDof>();
 
   // The new design, configured as ik_svc's head thread.
-  HeadSolver new_solver(scene, service_head_options(), kServiceHeadWPosition, kServiceHeadWRotation);
+  HeadSolver new_solver(scene, service_head_options(), HeadSolver::kDefaultWPosition, HeadSolver::kDefaultWRotation);
   const NeckRateLimits limits =
       shipped_neck_rate_limits(scene, std::filesystem::path(EGOMI_SOURCE_DIR) / "deploy/config/neck_driver.yaml");
   new_solver.solver().set_rate_limits(limits.velocity_rad_s, limits.acceleration_rad_s2);
